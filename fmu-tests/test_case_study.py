@@ -73,12 +73,14 @@ def test_average_rate_15_85(figures):
 
 
 def test_energy_balance(csv_run):
-    """Power conservation of the bond graph: |residual| / energy supplied < 1e-3."""
+    """Power conservation of the bond graph: |residual| < 1e-3 J (issue 8) and < 1e-3 of the
+    energy supplied."""
     supplied = csv_run["energy_supplied"][-1]
     residual = np.max(np.abs(csv_run["energy_residual"]))
     assert supplied > 0.0, f"energy_supplied at the end is {supplied} J"
     ratio = residual / supplied
     print(f"energy: supplied {supplied:.6g} J, max |residual| {residual:.3e} J, ratio {ratio:.3e}")
+    assert residual < 1e-3
     assert ratio < 1e-3
 
 

@@ -209,8 +209,10 @@ def test_torque_constant_follows_the_magnet_temperature(fmu_dir, md, variables, 
 
 # -- energy in hard scenarios ------------------------------------------------------------------
 
+# the hard scenarios of issue 8's "done when"; "stop hit at full rate" is also the drive off
+# under load (3050 N.m back-drives the released chain into the lower stop)
 HARD = ["5 Hz sine with load reversals", "brake engaged while slewing, drive off under load",
-        "stop hit at full rate", "-55 degC", "+70 degC"]
+        "stop hit at full rate", "damping mode", "-55 degC", "+70 degC"]
 
 
 def _hard(name):
@@ -228,6 +230,8 @@ def _hard(name):
         return inputs, {}, 1.2
     if name == "stop hit at full rate":
         return _load(3050.0), {"drive_enable": False}, 1.0
+    if name == "damping mode":
+        return _load(3050.0), {"drive_enable": False, "damping_mode": True}, 1.0
     temperature = 218.15 if name == "-55 degC" else 343.15
     return (piecewise_input(1.5, {"theta_ref": 30 * DEG, "hinge_moment": 3050.0}),
             {"temperature": temperature}, 1.5)

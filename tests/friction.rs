@@ -129,3 +129,69 @@ fn the_apparent_efficiency_near_rest_follows_the_stribeck_curve() {
         );
     }
 }
+
+/// Kinematic viscosity (m²/s) of the base oil at `t` (K) by the Walther equation of ASTM D341,
+/// log₁₀ log₁₀(ν + 0.7) = A − B·log₁₀ T (ν in mm²/s), through the 40 °C and 100 °C values.
+fn walther(nu40: f64, nu100: f64, t: f64) -> f64 {
+    let ll = |nu: f64| (nu * 1e6 + 0.7).log10().log10();
+    let (l40, l100) = (313.15f64.log10(), 373.15f64.log10());
+    let b = (ll(nu40) - ll(nu100)) / (l100 - l40);
+    let a = ll(nu40) + b * l40;
+    (10f64.powf(10f64.powf(a - b * t.log10())) - 0.7) * 1e-6
+}
+
+#[test]
+fn the_drag_follows_the_grease_viscosity_law_in_the_cold_and_the_heat() {
+    // a 20 deg/s ramp at -55, +20 and +70 degC, unloaded and against 3050 N·m: the mean motor
+    // torque over the ramp is the hand driving torque with the seal and viscous drag of the
+    // screw scaled by (ν(T)/ν(20 °C))^(2/3) (Palmgren), ν by Walther (ASTM D341); the
+    // load-proportional friction and the pre-load drag do not change
+    let p = Parameters::default();
+    let rate = deg(20.0);
+    let mut cold_over_warm = Vec::new();
+    for hinge_moment in [0.0, 3050.0] {
+        let mut torques = Vec::new();
+        for temperature in [218.15, 293.15, 343.15] {
+            let nu = |t| walther(p.grease_viscosity_40, p.grease_viscosity_100, t);
+            let factor = (nu(temperature) / nu(p.friction_ref_temperature)).powf(2.0 / 3.0);
+            let mut scaled = p.clone();
+            scaled.seal_friction *= factor;
+            scaled.screw_viscous_friction *= factor;
+            let h = Hand::new(&scaled);
+            let run = simulate(
+                &p,
+                |t| Inputs {
+                    theta_ref: rate * t,
+                    hinge_moment,
+                    temperature,
+                    ..Inputs::default()
+                },
+                1.0,
+                1e-3,
+            );
+            assert!(run.error.is_none());
+            let (t0, t1) = (0.5, 1.0);
+            let theta = run.mean(t0, t1, |o| o.theta);
+            let w_m = run.mean(t0, t1, |o| o.motor_speed);
+            let t_em = run.mean(t0, t1, |o| o.motor_torque);
+            let hand = h.driving_torque(hinge_moment, theta, w_m);
+            println!(
+                "{hinge_moment} N.m at {:.0} degC: drag factor {factor:.3}, motor torque {t_em:.4} N.m (hand {hand:.4})",
+                temperature - 273.15
+            );
+            // 0.5 %, or 5 mN·m (0.02 % of the motor's rating) on the unloaded drag of 0.3 N·m,
+            // where the slew's small accelerations show
+            assert!(
+                (t_em - hand).abs() < (0.005 * hand).max(5e-3),
+                "{t_em} vs {hand}"
+            );
+            torques.push(t_em);
+        }
+        cold_over_warm.push(torques[0] - torques[1]);
+    }
+    // the cold adds the same drag with or without load: it is load-independent
+    assert!(
+        (cold_over_warm[0] / cold_over_warm[1] - 1.0).abs() < 0.02,
+        "{cold_over_warm:?}"
+    );
+}
