@@ -57,9 +57,17 @@ impl FmiVersion {
     }
 }
 
-/// [`model_description`] in the standard of `version`.
-pub fn model_description_as(params: &Parameters, version: FmiVersion) -> String {
-    let fmi2 = model_description(params);
+/// [`model_description`] in the standard of `version`, its comments those of `provenance`
+/// when the design is a sized one (`None`: the template's, which describe the baseline).
+pub fn model_description_as(
+    params: &Parameters,
+    version: FmiVersion,
+    provenance: Option<&Provenance>,
+) -> String {
+    let mut fmi2 = model_description(params);
+    if let Some(p) = provenance {
+        fmi2 = p.rewrite(&fmi2);
+    }
     match version {
         FmiVersion::Fmi2 => fmi2,
         FmiVersion::Fmi3 => {
@@ -67,6 +75,67 @@ pub fn model_description_as(params: &Parameters, version: FmiVersion) -> String 
             model_description::to_fmi3(&fmi2, &s.outputs, &s.initial_unknowns)
                 .expect("the stamped FMI 2.0 description converts")
         }
+    }
+}
+
+/// What a sized FMU's model description says of its design: a header naming the case and the
+/// chosen components, and for each parameter the sizing sets, where its value comes from
+/// ([`crate::sizing::stamp::sources`]). Parameters the sizing does not set keep the baseline's
+/// value, and their comment says so before the template's source of that value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Provenance {
+    pub header: String,
+    pub sources: std::collections::BTreeMap<String, String>,
+}
+
+/// Prefix of the comment of a parameter a stamped design keeps at the baseline's value.
+pub const BASELINE_KEPT: &str = "Baseline value kept (the sizing does not set it):";
+
+impl Provenance {
+    /// The provenance of `design`, sized for `case`.
+    pub fn of(design: &crate::sizing::outcome::Design, case: &Requirements) -> Self {
+        let parts: Vec<String> = design
+            .components
+            .iter()
+            .map(|c| format!("{} {} ({})", c.maker, c.model, c.kind.name()))
+            .collect();
+        let header = format!(
+            "Stamped by ema-size {}: the start values are the {} gear design sized for the case \
+             `{}`: {}. The comment above each parameter says where this design's value comes from \
+             (the chosen component and its catalogue source, a cited derivation, the case, or the \
+             baseline's value where the sizing does not set one); descriptions name no component: \
+             they hold for every design. The binary reads the same values from \
+             resources/{DESIGN_FILE}.",
+            env!("CARGO_PKG_VERSION"),
+            design.gear_type,
+            case.name,
+            parts.join(", "),
+        );
+        Provenance {
+            header,
+            sources: crate::sizing::stamp::sources(design, case)
+                .into_iter()
+                .collect(),
+        }
+    }
+
+    /// `xml` (a stamped FMI 2.0 description) with this provenance's comments.
+    pub fn rewrite(&self, xml: &str) -> String {
+        let template: std::collections::HashMap<String, String> =
+            model_description::variable_comments(MODEL_DESCRIPTION_TEMPLATE)
+                .expect("the embedded template is valid XML")
+                .into_iter()
+                .collect();
+        model_description::rewrite_comments(xml, Some(&self.header), |name| {
+            let parameter = variables::by_name(name)
+                .is_some_and(|v| v.causality == fmi_export::contract::Causality::Parameter);
+            match self.sources.get(name) {
+                Some(source) => Some(source.clone()),
+                None if parameter => template.get(name).map(|c| format!("{BASELINE_KEPT} {c}")),
+                None => None,
+            }
+        })
+        .expect("a stamped description is valid XML")
     }
 }
 
@@ -169,16 +238,18 @@ pub fn write_fmu(
     case: &str,
     library: &Path,
 ) -> Result<(), PackageError> {
-    write_fmu_as(path, params, case, library, FmiVersion::Fmi2)
+    write_fmu_as(path, params, case, library, FmiVersion::Fmi2, None)
 }
 
-/// [`write_fmu`] in the standard of `version`.
+/// [`write_fmu`] in the standard of `version`, the model description's comments those of
+/// `provenance` for a sized design (`None`: the template's, which describe the baseline).
 pub fn write_fmu_as(
     path: &Path,
     params: &Parameters,
     case: &str,
     library: &Path,
     version: FmiVersion,
+    provenance: Option<&Provenance>,
 ) -> Result<(), PackageError> {
     // refuse a case the workbench could not read back, and a design the binary would
     // refuse at instantiation
@@ -204,7 +275,7 @@ pub fn write_fmu_as(
     };
     add(
         "modelDescription.xml",
-        model_description_as(params, version).as_bytes(),
+        model_description_as(params, version, provenance).as_bytes(),
     )?;
     add(&version.binary_path(), &binary)?;
     add(

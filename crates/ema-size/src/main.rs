@@ -430,7 +430,7 @@ fn export(
         &requirements::rudder(),
         "the rudder case embedded in ema-size (cases/rudder.toml, ema-brief §6)",
     );
-    fmu_package::write_fmu_as(output, &Parameters::default(), &case, &lib, version)?;
+    fmu_package::write_fmu_as(output, &Parameters::default(), &case, &lib, version, None)?;
     let baseline = ema_size::exchange::baseline::actuator()?;
     ema_size::exchange::document_fmu(output, &baseline)?;
     println!(
@@ -491,6 +491,7 @@ fn size(
         &case_file,
         &lib,
         version,
+        Some(&fmu_package::Provenance::of(chosen, &outcome.case)),
     )?;
     let mut written = ema_size::report::write_reports(&dir, &outcome)?;
     let csv = dir.join("verification.csv");

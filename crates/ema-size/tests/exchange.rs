@@ -249,9 +249,9 @@ fn a_stamped_fmu_names_its_own_components_not_the_baselines() {
     let lead = vars.iter().find(|r| r[0] == "screw_lead").unwrap();
     let design = report["design"]["screw_lead"].as_f64().unwrap();
     assert_eq!(lead[5].parse::<f64>().unwrap(), design);
-    if design != 0.01 {
-        assert!(lead[7].starts_with("set by the sizing"), "{lead:?}");
-    }
+    // the source is the stamped XML's comment: the chosen screw, whatever its lead
+    let screw = want[3];
+    assert!(lead[7].starts_with(&format!("THK {screw}: lead")), "{lead:?}");
     let checks = table(&html, "checks");
     assert_eq!(
         checks.len(),

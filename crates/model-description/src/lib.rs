@@ -291,9 +291,10 @@ pub fn header(xml: &str) -> Result<Header, Error> {
     Ok(header)
 }
 
-/// The comment written directly before each `<ScalarVariable>` (the project's XML says there
-/// where a parameter's value comes from), as (variable name, comment text trimmed), in
-/// document order. Variables without such a comment are left out.
+/// The comment written directly before each variable — `<ScalarVariable>` of FMI 2.0, the typed
+/// elements (`<Float64>`, `<Int32>`, …) of FMI 3.0 — (the project's XML says there where a
+/// parameter's value comes from), as (variable name, comment text trimmed), in document
+/// order. Variables without such a comment are left out.
 pub fn variable_comments(xml: &str) -> Result<Vec<(String, String)>, Error> {
     let xml_error = |e: &dyn fmt::Display| Error(format!("model description: {e}"));
     let mut reader = Reader::from_str(xml);
@@ -308,7 +309,7 @@ pub fn variable_comments(xml: &str) -> Result<Vec<(String, String)>, Error> {
                     quick_xml::escape::unescape(&c).unwrap_or(std::borrow::Cow::Borrowed(&c));
                 pending = Some(text.split_whitespace().collect::<Vec<_>>().join(" "));
             }
-            Event::Start(ref e) if e.name().as_ref() == "ScalarVariable" => {
+            Event::Start(ref e) | Event::Empty(ref e) if is_variable_element(e) => {
                 if let Some(comment) = pending.take() {
                     out.push((attribute(e, "name")?, comment));
                 }
@@ -318,6 +319,131 @@ pub fn variable_comments(xml: &str) -> Result<Vec<(String, String)>, Error> {
         }
     }
     Ok(out)
+}
+
+/// `xml` with its comments rewritten for a stamped design: the comments before the root element
+/// (the template's header) replaced by `header` when given (kept when not), and the comment directly before each
+/// `<ScalarVariable>` for which `comment_of(name)` answers replaced by that text (a variable
+/// without a comment gets one). Everything else is written as read. Texts are written as the
+/// project's comments are: `&` spelled `&amp;` (what [`variable_comments`] reads back), and a
+/// `--`, which a comment may not hold, as `- -`.
+pub fn rewrite_comments(
+    xml: &str,
+    header: Option<&str>,
+    comment_of: impl Fn(&str) -> Option<String>,
+) -> Result<String, Error> {
+    let xml_error = |e: &dyn fmt::Display| Error(format!("model description: {e}"));
+    let comment = |text: &str| {
+        let text = text.replace('&', "&amp;").replace("--", "- -");
+        Event::Comment(quick_xml::events::BytesText::from_escaped(format!(
+            " {text} "
+        )))
+    };
+    let mut reader = Reader::from_str(xml);
+    let mut writer = Writer::new(Vec::new());
+    // a comment and the blank text after it, held until the element they precede is seen
+    let mut held: Vec<Event<'static>> = Vec::new();
+    // comments before the root element are the header: replaced by `header` (or dropped
+    // when there is one to write and it is written)
+    let (mut in_root, mut header_done) = (false, false);
+    // the blank text last written (the indentation of the next element)
+    let mut last_blank: Option<quick_xml::events::BytesText<'static>> = None;
+    loop {
+        let event = reader.read_event().map_err(|e| xml_error(&e))?.into_owned();
+        if let Event::Text(t) = &event {
+            last_blank = t.trim().is_empty().then(|| t.clone());
+        }
+        match event {
+            Event::Comment(_) if !in_root => {
+                match (header_done, header) {
+                    (_, None) => writer.write_event(event).map_err(|e| xml_error(&e))?,
+                    (false, Some(text)) => {
+                        writer
+                            .write_event(comment(text))
+                            .map_err(|e| xml_error(&e))?;
+                        header_done = true;
+                    }
+                    (true, Some(_)) => {}
+                }
+                continue;
+            }
+            Event::Start(ref e) if e.name().as_ref() == "fmiModelDescription" => {
+                in_root = true;
+                if let (false, Some(text)) = (header_done, header) {
+                    writer
+                        .write_event(comment(text))
+                        .map_err(|e| xml_error(&e))?;
+                    writer
+                        .write_event(Event::Text(quick_xml::events::BytesText::new("\n")))
+                        .map_err(|e| xml_error(&e))?;
+                    header_done = true;
+                }
+            }
+            Event::Comment(_) => {
+                for e in held.drain(..) {
+                    writer.write_event(e).map_err(|e| xml_error(&e))?;
+                }
+                held.push(event);
+                continue;
+            }
+            Event::Text(ref t) if !held.is_empty() && t.trim().is_empty() => {
+                held.push(event);
+                continue;
+            }
+            Event::Start(ref e) if e.name().as_ref() == "ScalarVariable" => {
+                if let Some(text) = comment_of(&attribute(e, "name")?) {
+                    if held.is_empty() {
+                        // a new comment, on its own line, indented like the element
+                        writer
+                            .write_event(comment(&text))
+                            .map_err(|e| xml_error(&e))?;
+                        if let Some(blank) = &last_blank {
+                            writer
+                                .write_event(Event::Text(blank.clone()))
+                                .map_err(|e| xml_error(&e))?;
+                        }
+                    } else {
+                        held[0] = comment(&text);
+                    }
+                }
+            }
+            Event::Eof => {
+                for e in held.drain(..) {
+                    writer.write_event(e).map_err(|e| xml_error(&e))?;
+                }
+                break;
+            }
+            _ => {}
+        }
+        for e in held.drain(..) {
+            writer.write_event(e).map_err(|e| xml_error(&e))?;
+        }
+        writer.write_event(event).map_err(|e| xml_error(&e))?;
+    }
+    String::from_utf8(writer.into_inner()).map_err(|e| xml_error(&e))
+}
+
+/// A variable's element: FMI 2.0 `<ScalarVariable>` or an FMI 3.0 typed variable.
+fn is_variable_element(e: &BytesStart) -> bool {
+    matches!(
+        e.name().as_ref(),
+        "ScalarVariable"
+            | "Float64"
+            | "Float32"
+            | "Int8"
+            | "UInt8"
+            | "Int16"
+            | "UInt16"
+            | "Int32"
+            | "UInt32"
+            | "Int64"
+            | "UInt64"
+            | "Boolean"
+            | "String"
+            | "Binary"
+            | "Enumeration"
+            | "Clock"
+    ) && e.try_get_attribute("name").ok().flatten().is_some()
 }
 
 /// The value of attribute `key` of `e` (an error when it is missing).
@@ -703,6 +829,40 @@ mod tests {
             comments,
             vec![("k".to_string(), "B&R: a source".to_string())]
         );
+    }
+
+    #[test]
+    fn rewritten_comments_replace_the_header_and_name_each_variables_source() {
+        let xml = format!(
+            "<?xml version=\"1.0\"?>\n<!-- template header -->\n{}",
+            XML.split_once("?>\n").unwrap().1
+        )
+        .replace(
+            "<ScalarVariable name=\"k\"",
+            "<!-- baseline source of k -->\n    <ScalarVariable name=\"k\"",
+        );
+        let out = rewrite_comments(&xml, Some("stamped: B&R -- design"), |name| match name {
+            "k" => Some("chosen part's source of k".into()),
+            "n" => Some("derived n".into()),
+            _ => None,
+        })
+        .unwrap();
+        assert!(!out.contains("template header") && !out.contains("baseline source"));
+        assert!(out.contains("<!-- stamped: B&amp;R - - design -->\n<fmiModelDescription"));
+        assert!(out.contains("<!-- a comment that stays -->"));
+        // the rewritten and the new comment are each variable's own, on its own line
+        assert_eq!(
+            variable_comments(&out).unwrap(),
+            vec![
+                ("k".to_string(), "chosen part's source of k".to_string()),
+                ("n".to_string(), "derived n".to_string())
+            ]
+        );
+        assert!(out.contains("\n    <!-- derived n -->\n    <ScalarVariable name=\"n\""));
+        // nothing else changes
+        let keep = rewrite_comments(&xml, None, |_| None).unwrap();
+        assert_eq!(keep, xml);
+        assert_eq!(parse(&out).unwrap().variables().len(), 3);
     }
 
     #[test]

@@ -19,7 +19,7 @@
 use super::{Actuator, ExchangeError, FmuContents, Origin};
 use crate::report::format::{sig, sig_trim, url_label};
 use ema::model::ema::value_text;
-use ema::model::variables::{MODEL_DESCRIPTION_TEMPLATE, Parameters, VARIABLES, by_name};
+use ema::model::variables::{Parameters, VARIABLES, by_name};
 use fmi_export::contract::{Causality, VarType, Variability};
 use quick_xml::Writer;
 use quick_xml::events::{BytesEnd, BytesStart, BytesText, Event};
@@ -270,7 +270,7 @@ fn write_page(
     verification(p, a)?;
     interface(p, fmu, header)?;
     import(p, a, header)?;
-    variables(p, &a.params)?;
+    variables(p, &a.params, &fmu.model_description)?;
     sources(p, a)?;
     p.start("p", &[])?;
     p.el(
@@ -643,16 +643,17 @@ fn type_name(t: VarType) -> &'static str {
     }
 }
 
-/// The comment `modelDescription/EMA.xml` writes before each variable (the source of its
-/// baseline value).
-fn xml_comments() -> HashMap<String, String> {
-    model_description::variable_comments(MODEL_DESCRIPTION_TEMPLATE)
-        .expect("the embedded template is valid XML")
+/// The comment the FMU's own model description writes before each variable: the source of
+/// its value (a sized FMU's name its components, [`crate::fmu_package::Provenance`]; an
+/// exported baseline's are the template's).
+fn xml_comments(model_description: &str) -> HashMap<String, String> {
+    model_description::variable_comments(model_description)
+        .unwrap_or_default()
         .into_iter()
         .collect()
 }
 
-fn variables(p: &mut Page, params: &Parameters) -> io::Result<()> {
+fn variables(p: &mut Page, params: &Parameters, model_description: &str) -> io::Result<()> {
     p.el("h2", &[("id", "variables")], "Variables")?;
     p.para(&[
         (
@@ -662,26 +663,19 @@ fn variables(p: &mut Page, params: &Parameters) -> io::Result<()> {
         ("modelDescription/EMA.xml", true),
         (
             " by build.rs), in SI units. A parameter's value is this FMU's design (its start \
-             value); its source is the XML's comment where the value is the baseline's, else the \
-             sizing that set it.",
+             value); its source is the comment this FMU's modelDescription.xml writes above it.",
             false,
         ),
     ])?;
-    let comments = xml_comments();
-    let baseline = Parameters::default();
+    let comments = xml_comments(model_description);
     let rows = VARIABLES
         .iter()
         .map(|v| {
             let (value, source) = if v.causality == Causality::Parameter {
-                let value = value_text(params, v);
-                let source = if value == value_text(&baseline, v) {
-                    comments.get(v.name).cloned().unwrap_or_default()
-                } else {
-                    "set by the sizing from the chosen components (baseline value: ".to_string()
-                        + &value_text(&baseline, v)
-                        + ")"
-                };
-                (value, source)
+                (
+                    value_text(params, v),
+                    comments.get(v.name).cloned().unwrap_or_default(),
+                )
             } else {
                 (v.start.to_string(), String::new())
             };

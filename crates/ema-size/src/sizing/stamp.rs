@@ -129,3 +129,198 @@ pub fn parameters(req: &Requirements, c: &Candidate) -> Result<Parameters, Sizin
         .apply(&mut p);
     Ok(p)
 }
+
+/// Where each value [`parameters`] writes comes from, for the comments of a stamped FMU's
+/// `modelDescription.xml` (issue 8: a stamped FMU names its own components, never the
+/// baseline's). Built from the design's bill of materials, so it names the catalogue items
+/// chosen, the cited derivations and the case; parameters the sizing does not set are not in
+/// it (the stamper says they keep the baseline's value).
+pub fn sources(design: &super::outcome::Design, case: &Requirements) -> Vec<(String, String)> {
+    use super::outcome::ComponentKind as Kind;
+    let part = |kind: Kind| {
+        design
+            .components
+            .iter()
+            .find(|c| c.kind == kind)
+            .map(|c| (format!("{} {}", c.maker, c.model), c.source.clone()))
+            .unwrap_or_else(|| (format!("the {} of the design", kind.name()), String::new()))
+    };
+    let p = &design.params;
+    let (motor, motor_src) = part(Kind::Motor);
+    let (brake, brake_src) = part(Kind::Brake);
+    let (gear, gear_src) = part(Kind::Gear);
+    let (screw, screw_src) = part(Kind::BallScrew);
+    let mut out: Vec<(String, String)> = Vec::new();
+    let mut put = |name: &str, text: String| out.push((name.to_string(), text));
+    let from = |what: &str, src: &str| {
+        if src.is_empty() {
+            what.to_string()
+        } else {
+            format!("{what} (source: {src})")
+        }
+    };
+    // the case's installation
+    let case_note = format!(
+        "From the case `{}` the design was sized for (resources/case.toml)",
+        case.name
+    );
+    for name in [
+        "rlc_horn_radius",
+        "rlc_anchor_distance",
+        "rlc_length_at_zero",
+        "surface_inertia",
+        "attachment_stiffness",
+        "attachment_damping",
+    ] {
+        put(name, case_note.clone());
+    }
+    // motor
+    put(
+        "motor_stall_torque",
+        from(
+            &format!("{motor}: stall torque Mo = {} N.m", p.motor_stall_torque),
+            &motor_src,
+        ),
+    );
+    put(
+        "motor_stall_current",
+        from(
+            &format!(
+                "{motor}: stall current Io = {} A (K_T = {:.4} N.m/A)",
+                p.motor_stall_current,
+                p.motor_stall_torque / p.motor_stall_current
+            ),
+            &motor_src,
+        ),
+    );
+    put(
+        "motor_peak_torque",
+        from(
+            &format!("{motor}: peak torque Mp = {} N.m", p.motor_peak_torque),
+            &motor_src,
+        ),
+    );
+    put(
+        "motor_resistance",
+        from(
+            &format!("{motor}: winding resistance at 20 degC"),
+            &motor_src,
+        ),
+    );
+    put(
+        "motor_inductance",
+        from(&format!("{motor}: winding inductance"), &motor_src),
+    );
+    let worm = if design.gear_type == crate::catalog::GearType::Worm {
+        ", plus the worm's catalogue inertia beyond the model's disc (sizing::stamp)"
+    } else {
+        ""
+    };
+    put(
+        "motor_inertia",
+        from(&format!("{motor}: rotor inertia{worm}"), &motor_src),
+    );
+    // brake
+    put(
+        "brake_static_torque",
+        from(
+            &format!("{brake}: holding torque {} N.m", p.brake_static_torque),
+            &brake_src,
+        ),
+    );
+    put(
+        "brake_kinetic_torque",
+        format!(
+            "Engineering assumption: {KINETIC_RATIO} x the holding torque of {brake} (sizing::brake::KINETIC_RATIO)"
+        ),
+    );
+    put(
+        "brake_residual_torque",
+        format!(
+            "Engineering assumption: {RESIDUAL_DRAG_RATIO} x the holding torque of {brake}, the released brake's drag"
+        ),
+    );
+    put(
+        "brake_inertia",
+        from(&format!("{brake}: armature inertia"), &brake_src),
+    );
+    // gear
+    let gear_item = |what: &str| from(&format!("{gear}: {what}"), &gear_src);
+    put("gear_module", gear_item("module"));
+    put("pinion_teeth", gear_item("pinion teeth"));
+    put("gear_teeth", gear_item("gear teeth"));
+    put("gear_face_width", gear_item("face width"));
+    put(
+        "gear_efficiency",
+        gear_item(&format!("{} mesh efficiency", design.gear_type)),
+    );
+    put("gear_backlash", gear_item("circumferential backlash"));
+    put(
+        "gear_mesh_stiffness",
+        format!(
+            "ISO 6336-1 mean mesh stiffness 20 N/(mm.um) x the face width of {gear}, in series with \
+             the torsion of the pinion shaft (engineering assumption: the shaft scales with the motor \
+             torque as d ~ T^(1/3) from a 19 x 40 mm shaft at 8 N.m)"
+        ),
+    );
+    put(
+        "gear_mesh_damping",
+        format!(
+            "Engineering assumption: damping ratio {DAMPING_RATIO} of the mesh mode of {gear} with {motor}"
+        ),
+    );
+    // ball screw
+    let screw_item = |what: &str| from(&format!("{screw}: {what}"), &screw_src);
+    put("screw_diameter", screw_item("nominal diameter"));
+    put("screw_lead", screw_item("lead"));
+    put(
+        "screw_efficiency",
+        screw_item("forward efficiency (THK: 90 % and above; the lower bound)"),
+    );
+    put(
+        "screw_shaft_length",
+        screw_item("shaft length over the stroke"),
+    );
+    put(
+        "screw_stiffness",
+        screw_item(&format!(
+            "half the pre-loaded nut rigidity per flank, in series with the shaft (E.A/L) and the \
+             support bearing (engineering assumption {SCREW_BEARING_STIFFNESS:e} N/m)"
+        )),
+    );
+    put(
+        "rod_mass",
+        screw_item(&format!(
+            "nut mass + engineering assumption {} kg for the rod and rod end",
+            super::assess::ROD_MASS
+        )),
+    );
+    put(
+        "screw_damping",
+        format!("Engineering assumption: damping ratio {DAMPING_RATIO} of the nut mode of {screw}"),
+    );
+    put(
+        "screw_backlash",
+        screw_item(&format!(
+            "pre-load {} % of the dynamic load rating (THK's rigidity condition), as a negative backlash",
+            PRELOAD_FRACTION * 100.0
+        )),
+    );
+    // numerics and controller
+    put(
+        "solver_step",
+        "Numerical: the RK4 step keeping |h.lambda| <= 2.2 on the fastest mode of this design, \
+         an integer fraction of 1 ms (sizing::stamp)"
+            .into(),
+    );
+    for v in ema::model::variables::VARIABLES {
+        if v.name.starts_with("ctrl_") {
+            put(
+                v.name,
+                "Designed for this actuator by the rules of model::tuning (src/model/tuning.rs)"
+                    .into(),
+            );
+        }
+    }
+    out
+}
