@@ -14,11 +14,20 @@ use std::fmt::Debug;
 /// States in which fixed parameters (and locals with a start value) may be set.
 const BEFORE_STEPPING: StateSet =
     StateSet::of(&[FmiState::Instantiated, FmiState::InitializationMode]);
-/// States in which inputs and tunable parameters may be set.
+/// States in which inputs and tunable parameters may be set (Model Exchange: Event Mode).
 const WHILE_STEPPING: StateSet = StateSet::of(&[
     FmiState::Instantiated,
     FmiState::InitializationMode,
     FmiState::StepComplete,
+    FmiState::EventMode,
+]);
+/// States in which continuous inputs may be set (Model Exchange: Continuous-Time Mode too).
+const CONTINUOUS_INPUT: StateSet = StateSet::of(&[
+    FmiState::Instantiated,
+    FmiState::InitializationMode,
+    FmiState::StepComplete,
+    FmiState::EventMode,
+    FmiState::ContinuousTimeMode,
 ]);
 
 impl<M: FmuModel> Instance<M> {
@@ -232,17 +241,21 @@ impl<M: FmuModel> Instance<M> {
         }
         let tunable = var.causality == Causality::Input
             || (var.causality == Causality::Parameter && var.variability == Variability::Tunable);
-        let allowed = if tunable {
-            WHILE_STEPPING
-        } else {
-            BEFORE_STEPPING
-        };
+        let allowed =
+            if var.causality == Causality::Input && var.variability == Variability::Continuous {
+                CONTINUOUS_INPUT
+            } else if tunable {
+                WHILE_STEPPING
+            } else {
+                BEFORE_STEPPING
+            };
         if !allowed.contains(self.state()) {
             return Err(refuse(format!(
-                "a {:?} {:?} variable may be set only in {allowed}, the instance is in {}",
+                "a {:?} {:?} variable may be set only in {}, the instance is in {}",
                 var.variability,
                 var.causality,
-                self.state()
+                allowed.describe(self.standard, self.interface),
+                self.state().name(self.standard)
             )));
         }
         Ok(var)

@@ -158,3 +158,65 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     /// Inverse of [`FmuModel::to_bytes`].
     fn from_bytes(bytes: &[u8]) -> Result<Self, String>;
 }
+
+/// One continuous state of a Model Exchange model: the value references of the variable that
+/// holds it and of the variable that holds its derivative (`derivative=` in the XML).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ContinuousState {
+    pub state: u32,
+    pub derivative: u32,
+}
+
+/// What an event update (`fmi2NewDiscreteStates`) tells the importer.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EventUpdate {
+    /// A discrete or output value changed at the event.
+    pub values_changed: bool,
+    /// The continuous states were re-initialised: the importer reads them again.
+    pub states_changed: bool,
+    /// The next time event (s), when one is pending.
+    pub next_time_event: Option<f64>,
+}
+
+/// The Model Exchange part of the contract, beside [`FmuModel`]: the model gives its
+/// continuous states and their derivatives, and the importer integrates them (FMI 2.0 §3).
+///
+/// The layer calls these only in the states the standard allows, with arrays of the lengths
+/// [`ModelExchange::states`] and [`ModelExchange::NUMBER_OF_EVENT_INDICATORS`] give and
+/// finite states. The model's time is the one set by [`ModelExchange::set_time`]; inputs set
+/// through [`FmuModel::set_real`] & co. act at that time.
+pub trait ModelExchange: FmuModel {
+    /// Number of event indicators (`numberOfEventIndicators`).
+    const NUMBER_OF_EVENT_INDICATORS: usize;
+
+    /// The continuous states in the order of the state vector, each with its derivative: they
+    /// give `<Derivatives>` and the `derivative=` attributes of the model description.
+    fn states() -> &'static [ContinuousState];
+
+    /// `fmi2SetTime`: the time (s) of the next evaluation.
+    fn set_time(&mut self, time: f64);
+
+    /// The state vector.
+    fn continuous_states(&self, x: &mut [f64]);
+
+    /// `fmi2SetContinuousStates`.
+    fn set_continuous_states(&mut self, x: &[f64]);
+
+    /// The state derivatives at the current time, state and inputs; `Err` (with a message
+    /// naming the state) when they cannot be computed, e.g. are not finite.
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), String>;
+
+    /// Nominal magnitudes of the states (the importer scales its error control with them).
+    fn nominals(&self, nominal: &mut [f64]);
+
+    /// The event indicators: an event happens where one changes sign.
+    fn event_indicators(&self, z: &mut [f64]);
+
+    /// `fmi2NewDiscreteStates`: the discrete changes due at the current time (time events,
+    /// state events, inputs set in Event Mode). `Err` when the model cannot go on.
+    fn update_discrete_states(&mut self) -> Result<EventUpdate, String>;
+
+    /// `fmi2CompletedIntegratorStep`: the importer accepted the state at the current time.
+    /// `Ok(true)` asks for an event; `Err` when the solution left the model's validity.
+    fn completed_integrator_step(&mut self) -> Result<bool, String>;
+}

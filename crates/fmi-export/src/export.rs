@@ -1,17 +1,23 @@
 //! [`export_fmi2!`](crate::export_fmi2): the C symbols of an FMU.
 
-/// Defines every function of the FMI 2.0 Co-Simulation API (the common functions and the
-/// Co-Simulation ones; no Model Exchange function) for the model type `$Model`, as
+/// Defines every function of the FMI 2.0 API for the model type `$Model`, as
 /// `pub unsafe extern "C" fn fmi2…` with the fmi-sys signatures, each delegating to
 /// [`fmi_export::ffi`](crate::ffi). Every signature is checked at compile time against the
 /// `fmi2…TYPE` of the standard's header.
 ///
+/// - `export_fmi2!(Model)`: the common and the Co-Simulation functions; `fmi2Instantiate`
+///   refuses `fmi2ModelExchange`.
+/// - `export_fmi2!(Model, model_exchange)`: also the Model Exchange functions, for a model
+///   that implements [`ModelExchange`](crate::contract::ModelExchange); one binary, both
+///   interfaces (`<ModelExchange>` and `<CoSimulation>` with the same `modelIdentifier`).
+///
 /// Invoke it once, in the crate that is built as the FMU's shared library (the EMA's
-/// `src/lib.rs` does `fmi_export::export_fmi2!(crate::model::EmaModel);`). The integration
-/// tests of this crate export their fixture model the same way and call the C symbols.
+/// `src/lib.rs` does `fmi_export::export_fmi2!(crate::model::EmaModel, model_exchange);`).
+/// The integration tests of this crate export their fixture models the same way and call the
+/// C symbols.
 #[macro_export]
 macro_rules! export_fmi2 {
-    (@emit $(#[$attr:meta])* ; $model:ty) => {
+    (@emit $(#[$attr:meta])* ; $model:ty ; $instantiate:ident) => {
         $(#[$attr])*
         #[allow(non_snake_case)]
         pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
@@ -49,7 +55,7 @@ macro_rules! export_fmi2 {
             logging_on: $crate::sys::fmi2Boolean,
         ) -> $crate::sys::fmi2Component {
             unsafe {
-                $crate::ffi::instantiate::<$model>(
+                $crate::ffi::$instantiate::<$model>(
                     instance_name,
                     fmu_type,
                     fmu_guid,
@@ -425,7 +431,129 @@ macro_rules! export_fmi2 {
             let _: s::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
         };
     };
+    (@me $(#[$attr:meta])* ; $model:ty) => {
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2EnterEventMode(
+            c: $crate::sys::fmi2Component,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::enter_event_mode::<$model>(c) }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2NewDiscreteStates(
+            c: $crate::sys::fmi2Component,
+            event_info: *mut $crate::sys::fmi2EventInfo,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::new_discrete_states::<$model>(c, event_info) }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(
+            c: $crate::sys::fmi2Component,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::enter_continuous_time_mode::<$model>(c) }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+            c: $crate::sys::fmi2Component,
+            no_set_fmu_state_prior_to_current_point: $crate::sys::fmi2Boolean,
+            enter_event_mode: *mut $crate::sys::fmi2Boolean,
+            terminate_simulation: *mut $crate::sys::fmi2Boolean,
+        ) -> $crate::sys::fmi2Status {
+            unsafe {
+                $crate::ffi::completed_integrator_step::<$model>(
+                    c,
+                    no_set_fmu_state_prior_to_current_point,
+                    enter_event_mode,
+                    terminate_simulation,
+                )
+            }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2SetTime(
+            c: $crate::sys::fmi2Component,
+            time: $crate::sys::fmi2Real,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::set_time::<$model>(c, time) }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2SetContinuousStates(
+            c: $crate::sys::fmi2Component,
+            x: *const $crate::sys::fmi2Real,
+            nx: usize,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::set_continuous_states::<$model>(c, x, nx) }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2GetDerivatives(
+            c: $crate::sys::fmi2Component,
+            derivatives: *mut $crate::sys::fmi2Real,
+            nx: usize,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::get_derivatives::<$model>(c, derivatives, nx) }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2GetEventIndicators(
+            c: $crate::sys::fmi2Component,
+            event_indicators: *mut $crate::sys::fmi2Real,
+            ni: usize,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::get_event_indicators::<$model>(c, event_indicators, ni) }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2GetContinuousStates(
+            c: $crate::sys::fmi2Component,
+            x: *mut $crate::sys::fmi2Real,
+            nx: usize,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::get_continuous_states::<$model>(c, x, nx) }
+        }
+
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+            c: $crate::sys::fmi2Component,
+            x_nominal: *mut $crate::sys::fmi2Real,
+            nx: usize,
+        ) -> $crate::sys::fmi2Status {
+            unsafe { $crate::ffi::get_nominals_of_continuous_states::<$model>(c, x_nominal, nx) }
+        }
+
+        const _: () = {
+            use $crate::sys as s;
+            let _: s::fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
+            let _: s::fmi2NewDiscreteStatesTYPE = Some(fmi2NewDiscreteStates);
+            let _: s::fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
+            let _: s::fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
+            let _: s::fmi2SetTimeTYPE = Some(fmi2SetTime);
+            let _: s::fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
+            let _: s::fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
+            let _: s::fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
+            let _: s::fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
+            let _: s::fmi2GetNominalsOfContinuousStatesTYPE =
+                Some(fmi2GetNominalsOfContinuousStates);
+        };
+    };
     ($model:ty) => {
-        $crate::export_fmi2!(@emit #[unsafe(no_mangle)] ; $model);
+        $crate::export_fmi2!(@emit #[unsafe(no_mangle)] ; $model ; instantiate);
+    };
+    ($model:ty, model_exchange) => {
+        $crate::export_fmi2!(@emit #[unsafe(no_mangle)] ; $model ; instantiate_any);
+        $crate::export_fmi2!(@me #[unsafe(no_mangle)] ; $model);
     };
 }

@@ -15,15 +15,15 @@
 //! returned by [`instantiate`] for the same model and not yet freed, arrays of the given
 //! length, FMU states returned for this model and not yet freed, NUL-terminated strings.
 
-use crate::contract::FmuModel;
+use crate::contract::{FmuModel, ModelExchange};
 use crate::fmu_state::FmuState;
 use crate::instance::{CallError, FmiResult, Instance};
 use crate::logging::{ImporterLogger, Log, Sink};
 use crate::state::Call;
 use crate::sys::{
-    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
-    fmi2Real, fmi2Status, fmi2Status_fmi2Error, fmi2Status_fmi2OK, fmi2StatusKind, fmi2String,
-    fmi2Type, fmi2TypesPlatform, fmi2ValueReference, fmi2Version,
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2EventInfo, fmi2FMUstate,
+    fmi2Integer, fmi2Real, fmi2Status, fmi2Status_fmi2Error, fmi2Status_fmi2OK, fmi2StatusKind,
+    fmi2String, fmi2Type, fmi2TypesPlatform, fmi2ValueReference, fmi2Version,
 };
 use std::any::Any;
 use std::borrow::Cow;
@@ -142,7 +142,8 @@ pub fn get_version() -> *const c_char {
     fmi2Version.as_ptr().cast()
 }
 
-/// `fmi2Instantiate`: the new instance, or NULL (logged when there is a logger).
+/// `fmi2Instantiate` of a Co-Simulation-only FMU: the new instance, or NULL (logged when
+/// there is a logger).
 ///
 /// # Safety
 /// See the module documentation; `functions` may be NULL.
@@ -155,6 +156,43 @@ pub unsafe fn instantiate<M: FmuModel>(
     visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
+    let args = (instance_name, fmu_type, fmu_guid, fmu_resource_location);
+    // SAFETY: forwarded from the caller.
+    unsafe { instantiate_fmi2::<M>(args, functions, visible, logging_on, false) }
+}
+
+/// `fmi2Instantiate` of an FMU that provides Model Exchange and Co-Simulation.
+///
+/// # Safety
+/// See the module documentation; `functions` may be NULL.
+pub unsafe fn instantiate_any<M: ModelExchange>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    fmu_resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let args = (instance_name, fmu_type, fmu_guid, fmu_resource_location);
+    // SAFETY: forwarded from the caller.
+    unsafe { instantiate_fmi2::<M>(args, functions, visible, logging_on, true) }
+}
+
+/// # Safety
+/// See the module documentation; `functions` may be NULL.
+unsafe fn instantiate_fmi2<M: FmuModel>(
+    (instance_name, fmu_type, fmu_guid, fmu_resource_location): (
+        fmi2String,
+        fmi2Type,
+        fmi2String,
+        fmi2String,
+    ),
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+    model_exchange: bool,
+) -> fmi2Component {
     // SAFETY: the caller guarantees valid pointers (or NULL).
     let (logger, name, guid, location) = unsafe {
         (
@@ -165,15 +203,13 @@ pub unsafe fn instantiate<M: FmuModel>(
         )
     };
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        Instance::<M>::instantiate(
+        let args = (
             name.as_deref(),
             fmu_type,
             guid.as_deref(),
             location.as_deref(),
-            logger,
-            visible != 0,
-            logging_on != 0,
-        )
+        );
+        Instance::<M>::instantiate_fmi2(args, logger, visible != 0, logging_on != 0, model_exchange)
     }));
     match outcome {
         Ok(Some(instance)) => Box::into_raw(Box::new(instance)).cast(),
@@ -787,6 +823,219 @@ pub unsafe fn get_string_status<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, Call::GetStringStatus, |inst| {
             Err(inst.get_string_status(s))
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange
+// ---------------------------------------------------------------------------------------------
+
+/// `fmi2EnterEventMode`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn enter_event_mode<M: ModelExchange>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe { with_instance::<M>(c, Call::EnterEventMode, |inst| inst.enter_event_mode()) }
+}
+
+/// `fmi2NewDiscreteStates`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn new_discrete_states<M: ModelExchange>(
+    c: fmi2Component,
+    event_info: *mut fmi2EventInfo,
+) -> fmi2Status {
+    let call = Call::NewDiscreteStates;
+    // SAFETY: the caller guarantees `event_info`.
+    unsafe {
+        with_instance::<M>(c, call, |inst| {
+            let info = non_null(inst, call, "fmi2eventInfo", event_info.as_mut())?;
+            let update = inst.new_discrete_states()?;
+            *info = fmi2EventInfo {
+                newDiscreteStatesNeeded: 0,
+                terminateSimulation: 0,
+                nominalsOfContinuousStatesChanged: 0,
+                valuesOfContinuousStatesChanged: fmi2Boolean::from(update.states_changed),
+                nextEventTimeDefined: fmi2Boolean::from(update.next_time_event.is_some()),
+                nextEventTime: update.next_time_event.unwrap_or(0.0),
+            };
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2EnterContinuousTimeMode`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn enter_continuous_time_mode<M: ModelExchange>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        with_instance::<M>(c, Call::EnterContinuousTimeMode, |inst| {
+            inst.enter_continuous_time_mode()
+        })
+    }
+}
+
+/// `fmi2CompletedIntegratorStep`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn completed_integrator_step<M: ModelExchange>(
+    c: fmi2Component,
+    no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    let call = Call::CompletedIntegratorStep;
+    // SAFETY: the caller guarantees both pointers.
+    unsafe {
+        with_instance::<M>(c, call, |inst| {
+            let enter = non_null(inst, call, "enterEventMode", enter_event_mode.as_mut())?;
+            let terminate = non_null(
+                inst,
+                call,
+                "terminateSimulation",
+                terminate_simulation.as_mut(),
+            )?;
+            let event =
+                inst.completed_integrator_step(no_set_fmu_state_prior_to_current_point != 0)?;
+            *enter = fmi2Boolean::from(event);
+            *terminate = 0;
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2SetTime`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_time<M: ModelExchange>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe { with_instance::<M>(c, Call::SetTime, |inst| inst.set_time(time)) }
+}
+
+/// `fmi2SetContinuousStates`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_continuous_states<M: ModelExchange>(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    let call = Call::SetContinuousStates;
+    // SAFETY: the caller guarantees the array.
+    unsafe {
+        with_instance::<M>(c, call, |inst| {
+            let x = non_null(inst, call, "x[]", slice(x, nx))?;
+            inst.set_continuous_states(x)
+        })
+    }
+}
+
+/// One of the functions that fill an array of Reals: `fmi2GetDerivatives`,
+/// `fmi2GetEventIndicators`, `fmi2GetContinuousStates`, `fmi2GetNominalsOfContinuousStates`.
+///
+/// # Safety
+/// See the module documentation.
+unsafe fn fill<M: ModelExchange>(
+    c: fmi2Component,
+    call: Call,
+    name: &str,
+    values: *mut fmi2Real,
+    n: usize,
+    body: impl FnOnce(&Instance<M>, &mut [f64]) -> FmiResult,
+) -> fmi2Status {
+    // SAFETY: the caller guarantees the array.
+    unsafe {
+        with_instance::<M>(c, call, |inst| {
+            let values = non_null(inst, call, name, slice_mut(values, n))?;
+            body(inst, values)
+        })
+    }
+}
+
+/// `fmi2GetDerivatives`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_derivatives<M: ModelExchange>(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        fill::<M>(
+            c,
+            Call::GetDerivatives,
+            "derivatives[]",
+            derivatives,
+            nx,
+            |inst, dx| inst.get_derivatives(dx),
+        )
+    }
+}
+
+/// `fmi2GetEventIndicators`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_event_indicators<M: ModelExchange>(
+    c: fmi2Component,
+    event_indicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    let call = Call::GetEventIndicators;
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        fill::<M>(
+            c,
+            call,
+            "eventIndicators[]",
+            event_indicators,
+            ni,
+            |inst, z| inst.get_event_indicators(z),
+        )
+    }
+}
+
+/// `fmi2GetContinuousStates`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_continuous_states<M: ModelExchange>(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        fill::<M>(c, Call::GetContinuousStates, "x[]", x, nx, |inst, x| {
+            inst.get_continuous_states(x)
+        })
+    }
+}
+
+/// `fmi2GetNominalsOfContinuousStates`.
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_nominals_of_continuous_states<M: ModelExchange>(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    let call = Call::GetNominalsOfContinuousStates;
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        fill::<M>(c, call, "x_nominal[]", x_nominal, nx, |inst, n| {
+            inst.get_nominals_of_continuous_states(n)
         })
     }
 }

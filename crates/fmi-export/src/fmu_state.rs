@@ -139,6 +139,13 @@ impl<M: FmuModel> Instance<M> {
         self.log
             .call(|| format!("{}()", self.name(Call::SetFmuState)));
         self.check_state(Call::SetFmuState)?;
+        if !state.fmi_state.belongs_to(self.interface) {
+            let message = format!(
+                "the FMU state was taken in state {} of another interface than this {:?} instance's",
+                state.fmi_state, self.interface
+            );
+            return Err(self.fail(Call::SetFmuState, message));
+        }
         self.current = state.clone();
         Ok(())
     }

@@ -20,12 +20,12 @@
 use crate::contract::{FmuModel, StepError};
 use crate::fmu_state::FmuState;
 use crate::logging::{Fmi3Logger, ImporterLogger, Log, Sink};
-use crate::state::{Call, FmiState, Standard};
+use crate::state::{Call, FmiState, Interface, Standard};
 use crate::sys::{
     fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error, fmi2StatusKind,
     fmi2StatusKind_fmi2DoStepStatus, fmi2StatusKind_fmi2LastSuccessfulTime,
     fmi2StatusKind_fmi2PendingStatus, fmi2StatusKind_fmi2Terminated, fmi2Type,
-    fmi2Type_fmi2CoSimulation,
+    fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange,
 };
 use std::ffi::CString;
 use std::fmt::Display;
@@ -64,6 +64,8 @@ pub struct Instance<M: FmuModel> {
     pub(crate) log: Log,
     /// The standard the instance was instantiated through.
     pub(crate) standard: Standard,
+    /// Co-Simulation or Model Exchange.
+    pub(crate) interface: Interface,
     /// The model as `FmuModel::instantiate` returned it, restored by `fmi2Reset`.
     pristine: M,
     /// Everything an FMU state captures: model, FMI state, time bookkeeping.
@@ -73,10 +75,12 @@ pub struct Instance<M: FmuModel> {
 }
 
 impl<M: FmuModel> Instance<M> {
-    /// `fmi2Instantiate`. `None` (after logging why) when the instance name or the GUID is
-    /// missing, `fmu_type` is not Co-Simulation, the GUID is not `M::GUID` or the model fails
-    /// to instantiate. `resource_location` is a `file:` URI of the `resources/` folder; the
-    /// model gets `None` for anything else. `visible` is ignored: there is no user interface.
+    /// `fmi2Instantiate` of a Co-Simulation-only FMU. `None` (after logging why) when the
+    /// instance name or the GUID is missing, `fmu_type` is not Co-Simulation, the GUID is not
+    /// `M::GUID` or the model fails to instantiate. `resource_location` is a `file:` URI of the
+    /// `resources/` folder; the model gets `None` for anything else. `visible` is ignored:
+    /// there is no user interface. A model that also provides Model Exchange is instantiated
+    /// with [`Instance::instantiate_any`].
     pub fn instantiate(
         instance_name: Option<&str>,
         fmu_type: fmi2Type,
@@ -85,6 +89,23 @@ impl<M: FmuModel> Instance<M> {
         logger: Option<ImporterLogger>,
         visible: bool,
         logging_on: bool,
+    ) -> Option<Self> {
+        let args = (instance_name, fmu_type, guid, resource_location);
+        Self::instantiate_fmi2(args, logger, visible, logging_on, false)
+    }
+
+    /// `fmi2Instantiate` for either interface (`model_exchange`: the model provides it).
+    pub(crate) fn instantiate_fmi2(
+        (instance_name, fmu_type, guid, resource_location): (
+            Option<&str>,
+            fmi2Type,
+            Option<&str>,
+            Option<&str>,
+        ),
+        logger: Option<ImporterLogger>,
+        visible: bool,
+        logging_on: bool,
+        model_exchange: bool,
     ) -> Option<Self> {
         let log = Log::new(
             logger.map(Sink::Fmi2),
@@ -105,15 +126,27 @@ impl<M: FmuModel> Instance<M> {
             refuse("instanceName is NULL".into());
             return None;
         }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            refuse(format!(
-                "fmuType {fmu_type} requested, but this FMU provides only Co-Simulation \
-                 (fmi2CoSimulation = {fmi2Type_fmi2CoSimulation})"
-            ));
-            return None;
-        }
+        let interface = match fmu_type {
+            t if t == fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+            t if t == fmi2Type_fmi2ModelExchange && model_exchange => Interface::ModelExchange,
+            _ if model_exchange => {
+                refuse(format!(
+                    "fmuType {fmu_type} requested, but this FMU provides Model Exchange \
+                     (fmi2ModelExchange = {fmi2Type_fmi2ModelExchange}) and Co-Simulation \
+                     (fmi2CoSimulation = {fmi2Type_fmi2CoSimulation})"
+                ));
+                return None;
+            }
+            _ => {
+                refuse(format!(
+                    "fmuType {fmu_type} requested, but this FMU provides only Co-Simulation \
+                     (fmi2CoSimulation = {fmi2Type_fmi2CoSimulation})"
+                ));
+                return None;
+            }
+        };
         let resources = |log: &Log| resources_folder(resource_location, log);
-        Self::create(log, Standard::Fmi2, "fmuGUID", guid, resources)
+        Self::create(log, Standard::Fmi2, interface, "fmuGUID", guid, resources)
     }
 
     /// `fmi3InstantiateCoSimulation`. `None` (after logging why) when the instance name or
@@ -162,6 +195,7 @@ impl<M: FmuModel> Instance<M> {
         Self::create(
             log,
             Standard::Fmi3,
+            Interface::CoSimulation,
             "instantiationToken",
             instantiation_token,
             resources,
@@ -172,6 +206,7 @@ impl<M: FmuModel> Instance<M> {
     fn create(
         log: Log,
         standard: Standard,
+        interface: Interface,
         token_name: &str,
         guid: Option<&str>,
         resources: impl FnOnce(&Log) -> Option<PathBuf>,
@@ -204,6 +239,7 @@ impl<M: FmuModel> Instance<M> {
             Ok(model) => Some(Instance {
                 log,
                 standard,
+                interface,
                 pristine: model.clone(),
                 current: FmuState::new(model),
                 strings: Vec::new(),
@@ -223,6 +259,11 @@ impl<M: FmuModel> Instance<M> {
     /// The standard this instance follows.
     pub fn standard(&self) -> Standard {
         self.standard
+    }
+
+    /// The interface this instance was instantiated for.
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     /// `fmi2FreeInstance`.
@@ -347,7 +388,8 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2ExitInitializationMode`: the model initialises at the start time. A model that
+    /// `fmi2ExitInitializationMode`: the model initialises at the start time; a Co-Simulation
+    /// instance is then ready to step, a Model Exchange instance is in Event Mode. A model that
     /// fails puts the instance in the Error state.
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
         self.log
@@ -356,7 +398,10 @@ impl<M: FmuModel> Instance<M> {
         let start_time = self.current.clock.start_time;
         match self.current.model.initialize(start_time) {
             Ok(()) => {
-                self.current.fmi_state = FmiState::StepComplete;
+                self.current.fmi_state = match self.interface {
+                    Interface::CoSimulation => FmiState::StepComplete,
+                    Interface::ModelExchange => FmiState::EventMode,
+                };
                 Ok(())
             }
             Err(message) => Err(self.fail_permanently(Call::ExitInitializationMode, message)),
@@ -585,7 +630,7 @@ impl<M: FmuModel> Instance<M> {
             let message = format!(
                 "illegal call sequence: called in state {}, allowed in {}",
                 state.name(self.standard),
-                allowed.describe(self.standard)
+                allowed.describe(self.standard, self.interface)
             );
             Err(self.fail(call, message))
         }
@@ -598,7 +643,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Logs `message` as the error of `call` and puts the instance in the Error state.
-    fn fail_permanently(&mut self, call: Call, message: impl Display) -> CallError {
+    pub(crate) fn fail_permanently(&mut self, call: Call, message: impl Display) -> CallError {
         self.current.fmi_state = FmiState::Error;
         self.fail(
             call,

@@ -1,6 +1,8 @@
-//! Generic FMI 2.0 Co-Simulation layer; it knows no physics.
+//! Generic FMI layer (FMI 2.0 Co-Simulation and Model Exchange, FMI 3.0 Co-Simulation); it
+//! knows no physics.
 //!
-//! - [`contract`]: what a model provides ([`FmuModel`](contract::FmuModel)).
+//! - [`contract`]: what a model provides ([`FmuModel`](contract::FmuModel), and for Model
+//!   Exchange [`ModelExchange`](contract::ModelExchange)).
 //! - [`Instance`]: one FMU instance — call-sequence state machine, argument checks, logging,
 //!   time bookkeeping, FMU states — as safe Rust methods mirroring the FMI functions.
 //! - [`ffi`]: the same functions with C signatures (pointer conversion, panic containment);
@@ -15,6 +17,7 @@ pub mod ffi3;
 mod fmu_state;
 mod instance;
 mod logging;
+mod model_exchange;
 mod state;
 pub mod structure;
 
@@ -26,4 +29,4 @@ pub use fmi_sys::fmi3 as sys3;
 pub use fmu_state::FmuState;
 pub use instance::{CallError, FmiResult, Instance};
 pub use logging::{Fmi3Logger, Fmi3LoggerFn, ImporterLogger, LogCategory, LoggerFn};
-pub use state::{FmiState, Standard};
+pub use state::{FmiState, Interface, Standard};

@@ -1,9 +1,12 @@
-//! The Co-Simulation call-sequence state machines of FMI 2.0 and FMI 3.0: the states of an
-//! instance and, for each function, the states in which it may be called (the standards'
-//! state-machine tables, written as the Reference FMUs' masks). One set of states serves
-//! both: FMI 3.0's Step Mode is FMI 2.0's stepComplete, its Step Discarded FMI 2.0's
-//! stepFailed; FMI 3.0's Configuration, Event and Intermediate Update modes are never
-//! entered (no structural parameters, `hasEventMode="false"`, no early return).
+//! The call-sequence state machines of FMI 2.0 Co-Simulation and Model Exchange and of FMI 3.0
+//! Co-Simulation: the states of an instance and, for each function, the states in which it may
+//! be called (the standards' state-machine tables, written as the Reference FMUs' masks). One
+//! set of states serves all: FMI 3.0's Step Mode is FMI 2.0's stepComplete, its Step Discarded
+//! FMI 2.0's stepFailed; FMI 3.0's Configuration, Event and Intermediate Update modes are never
+//! entered (no structural parameters, `hasEventMode="false"`, no early return). A
+//! Co-Simulation instance never enters Event Mode or Continuous-Time Mode, a Model Exchange
+//! instance never enters stepComplete/stepFailed, so each mask lists the states of both
+//! interfaces and messages name those of the instance's own ([`Interface`]).
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -15,7 +18,14 @@ pub enum Standard {
     Fmi3,
 }
 
-/// State of an instance in the Co-Simulation state machine.
+/// Which FMI 2.0 interface an instance was instantiated for (`fmi2Type`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+/// State of an instance in the Co-Simulation or Model Exchange state machine.
 ///
 /// `StepInProgress` does not exist here: `fmi2DoStep` runs synchronously.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -32,12 +42,18 @@ pub enum FmiState {
     /// A permanent error: only inquiries, `fmi2SetFMUstate`, `fmi2Reset` and
     /// `fmi2FreeInstance` remain possible.
     Error,
+    /// Model Exchange: discrete states may change (after initialisation, at events).
+    EventMode,
+    /// Model Exchange: the importer integrates the continuous states.
+    ContinuousTimeMode,
 }
 
 impl FmiState {
-    const ALL: [FmiState; 7] = [
+    const ALL: [FmiState; 9] = [
         Instantiated,
         InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
         StepComplete,
         StepFailed,
         StepCanceled,
@@ -45,8 +61,17 @@ impl FmiState {
         Error,
     ];
 
-    const fn bit(self) -> u8 {
-        1 << self as u8
+    const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+
+    /// Whether an instance of `interface` can be in this state.
+    pub(crate) fn belongs_to(self, interface: Interface) -> bool {
+        match self {
+            EventMode | ContinuousTimeMode => interface == Interface::ModelExchange,
+            StepComplete | StepFailed | StepCanceled => interface == Interface::CoSimulation,
+            _ => true,
+        }
     }
 }
 
@@ -63,6 +88,8 @@ impl FmiState {
             (StepCanceled, _) => "StepCanceled",
             (Terminated, _) => "Terminated",
             (Error, _) => "Error",
+            (EventMode, _) => "EventMode",
+            (ContinuousTimeMode, _) => "ContinuousTimeMode",
         }
     }
 }
@@ -75,7 +102,7 @@ impl fmt::Display for FmiState {
 
 /// A set of [`FmiState`]s.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct StateSet(u8);
+pub(crate) struct StateSet(u16);
 
 impl StateSet {
     pub(crate) const fn of(states: &[FmiState]) -> Self {
@@ -96,16 +123,24 @@ impl StateSet {
         StateSet(self.0 | state.bit())
     }
 
-    /// The states by their names in `standard`.
-    pub(crate) fn describe(self, standard: Standard) -> String {
+    /// The states an instance of `interface` can be in, by their names in `standard`.
+    pub(crate) fn describe(self, standard: Standard, interface: Interface) -> String {
         let names: Vec<&str> = FmiState::ALL
             .iter()
-            .filter(|s| self.contains(**s))
+            .filter(|s| self.contains(**s) && s.belongs_to(interface))
             .map(|s| s.name(standard))
             .collect();
         if names.is_empty() {
-            // Only fmi2CancelStep: legal in StepInProgress, which a synchronous FMU never enters.
-            "no state of this FMU (fmi2DoStep is synchronous, no step is ever pending)".into()
+            match interface {
+                // fmi2CancelStep: legal in StepInProgress, which a synchronous FMU never enters
+                Interface::CoSimulation => {
+                    "no state of this FMU (fmi2DoStep is synchronous, no step is ever pending)"
+                        .into()
+                }
+                Interface::ModelExchange => {
+                    "no state of a Model Exchange instance (it is a Co-Simulation function)".into()
+                }
+            }
         } else {
             names.join(", ")
         }
@@ -114,7 +149,12 @@ impl StateSet {
 
 impl fmt::Display for StateSet {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.describe(Standard::Fmi2))
+        let names: Vec<&str> = FmiState::ALL
+            .iter()
+            .filter(|s| self.contains(**s))
+            .map(|s| s.name(Standard::Fmi2))
+            .collect();
+        f.write_str(&names.join(", "))
     }
 }
 
@@ -125,6 +165,8 @@ const ANY: StateSet = StateSet::of(&FmiState::ALL);
 /// After `fmi2EnterInitializationMode`; values may be read (in Error for debugging only).
 const READABLE: StateSet = StateSet::of(&[
     InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
     StepComplete,
     StepFailed,
     StepCanceled,
@@ -168,6 +210,16 @@ pub(crate) enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
     /// A function this FMU does not support, by its C name (e.g. `fmi3GetClock`).
     Unsupported(&'static str),
 }
@@ -213,6 +265,16 @@ impl Call {
             Call::GetIntegerStatus => "fmi2GetIntegerStatus",
             Call::GetBooleanStatus => "fmi2GetBooleanStatus",
             Call::GetStringStatus => "fmi2GetStringStatus",
+            Call::EnterEventMode => "fmi2EnterEventMode",
+            Call::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Call::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Call::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Call::SetTime => "fmi2SetTime",
+            Call::SetContinuousStates => "fmi2SetContinuousStates",
+            Call::GetDerivatives => "fmi2GetDerivatives",
+            Call::GetEventIndicators => "fmi2GetEventIndicators",
+            Call::GetContinuousStates => "fmi2GetContinuousStates",
+            Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
             Call::Unsupported(name) => name,
         }
     }
@@ -265,11 +327,19 @@ impl Call {
             Call::SetDebugLogging | Call::Reset => ANY,
             Call::SetupExperiment | Call::EnterInitializationMode => StateSet::of(&[Instantiated]),
             Call::ExitInitializationMode => StateSet::of(&[InitializationMode]),
-            Call::Terminate => StateSet::of(&[StepComplete, StepFailed]),
+            Call::Terminate => {
+                StateSet::of(&[StepComplete, StepFailed, EventMode, ContinuousTimeMode])
+            }
             Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => READABLE,
             // Which variables may be set in which of these states is decided per variable.
             Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
-                StateSet::of(&[Instantiated, InitializationMode, StepComplete])
+                StateSet::of(&[
+                    Instantiated,
+                    InitializationMode,
+                    StepComplete,
+                    EventMode,
+                    ContinuousTimeMode,
+                ])
             }
             Call::GetFmuState
             | Call::SetFmuState
@@ -292,6 +362,29 @@ impl Call {
             | Call::GetIntegerStatus
             | Call::GetBooleanStatus
             | Call::GetStringStatus => STATUS,
+            // Model Exchange (the Reference FMUs' masks of FMI 2.0)
+            Call::EnterEventMode | Call::SetTime => StateSet::of(&[EventMode, ContinuousTimeMode]),
+            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => StateSet::of(&[EventMode]),
+            Call::CompletedIntegratorStep | Call::SetContinuousStates => {
+                StateSet::of(&[ContinuousTimeMode])
+            }
+            Call::GetDerivatives => {
+                StateSet::of(&[EventMode, ContinuousTimeMode, Terminated, Error])
+            }
+            Call::GetEventIndicators | Call::GetContinuousStates => StateSet::of(&[
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ]),
+            Call::GetNominalsOfContinuousStates => StateSet::of(&[
+                Instantiated,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ]),
             Call::Unsupported(_) => ANY,
         }
     }
