@@ -120,7 +120,11 @@ fn main() {
         writeln!(
             out,
             "    pub const {}: u32 = {};",
-            v.name.to_ascii_uppercase(),
+            // der(x) is DER_X
+            v.name
+                .to_ascii_uppercase()
+                .replace('(', "_")
+                .replace(')', ""),
             v.vr
         )
         .unwrap();

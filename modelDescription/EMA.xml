@@ -9,6 +9,17 @@
 <fmiModelDescription fmiVersion="2.0" modelName="EMA: linear geared electromechanical flight-control actuator (BLDC motor, PWM drive, power-off brake, gear stage, ball screw, surface stops, RLC installation), bond-graph model"
   guid="@GUID@" description="Bond-graph model of a linear, irreversible, geared EMA driving a control surface; energy-consistent (energy_residual)"
   generationTool="ema-size" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <!-- Model Exchange beside Co-Simulation, one binary: the importer integrates the state vector
+       of the bond graph (the physical states, the controller's, the energy integrals), listed
+       with their derivatives by the model (`ModelExchange::states`, from the state vector's
+       indices `ix`); the stamper writes the `derivative` attributes and <Derivatives>. No event
+       indicators: the stick-slip laws of the shafts (Karnopp) and of the open bridge's diodes,
+       the contacts with backlash and the stops are laws of the state alone, without a hidden
+       discrete state, piecewise continuous (the friction torque steps at the edge of the
+       dead-band), so an integrator with error control resolves their switching without events;
+       the brake's armature follows its coil command after the engage/release delay: a time
+       event (nextEventTime). -->
+  <ModelExchange modelIdentifier="EMA" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="EMA" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.29577951308232"/></Unit>
@@ -39,6 +50,10 @@
     <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
     <Unit name="rad/(s.m)"><BaseUnit rad="1" s="-1" m="-1"/></Unit>
     <Unit name="Ohm/s"><BaseUnit kg="1" m="2" s="-4" A="-2"/></Unit>
+    <Unit name="A/s"><BaseUnit s="-1" A="1"/></Unit>
+    <Unit name="V/s"><BaseUnit kg="1" m="2" s="-4" A="-1"/></Unit>
+    <Unit name="rad/s2"><BaseUnit rad="1" s="-2"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: refused calls and values, solver failures"/>
@@ -523,6 +538,41 @@
     <!-- Numerical choice: 100 x the worst residual of the hard scenarios (1e-5 of the energy throughput) -->
     <ScalarVariable name="energy_residual_tolerance" valueReference="1077" causality="parameter" variability="fixed" description="A step whose energy residual exceeds this fraction of the energy throughput (+1 mJ) has diverged and ends with fmi2Error">
       <Real unit="1" min="1e-12" max="1" start="1e-3"/>
+    </ScalarVariable>
+    <!-- Model Exchange: the states that no output shows, and the derivatives that no output is
+         (der(theta) is theta_dot, der(energy_loss_*) are the power_loss_* outputs, ...) -->
+    <ScalarVariable name="screw_speed" valueReference="2000" causality="local" variability="continuous" initial="calculated" description="Gear/screw shaft speed">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="current_integrator" valueReference="2001" causality="local" variability="continuous" initial="calculated" description="State of the current controller's PI integrator">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <ScalarVariable name="speed_demand" valueReference="2002" causality="local" variability="continuous" initial="calculated" description="Filtered motor speed demand of the position loop">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(motor_current)" valueReference="2010" causality="local" variability="continuous" initial="calculated" description="Rate of change of the winding current">
+      <Real unit="A/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(current_integrator)" valueReference="2011" causality="local" variability="continuous" initial="calculated" description="Rate of change of the current controller's PI integrator">
+      <Real unit="V/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(motor_speed)" valueReference="2012" causality="local" variability="continuous" initial="calculated" description="Motor shaft angular acceleration">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(screw_speed)" valueReference="2013" causality="local" variability="continuous" initial="calculated" description="Gear/screw shaft angular acceleration">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(rod_velocity)" valueReference="2014" causality="local" variability="continuous" initial="calculated" description="Rod acceleration">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta_dot)" valueReference="2015" causality="local" variability="continuous" initial="calculated" description="Surface angular acceleration">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(speed_demand)" valueReference="2016" causality="local" variability="continuous" initial="calculated" description="Rate of change of the filtered speed demand">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(work_load)" valueReference="2017" causality="local" variability="continuous" initial="calculated" description="Power delivered to the load, hinge_moment * theta_dot">
+      <Real unit="W"/>
     </ScalarVariable>
   </ModelVariables>
   <!-- No ModelStructure here: `ema-size` derives the outputs' and initial unknowns' dependencies

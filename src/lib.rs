@@ -11,5 +11,5 @@ pub mod model;
 
 // The FMU's C symbols for the EMA model: FMI 2.0 (fmi2Instantiate, fmi2DoStep, ...) and
 // FMI 3.0 (fmi3InstantiateCoSimulation, fmi3DoStep, ...), one binary for both FMUs.
-fmi_export::export_fmi2!(model::EmaModel);
+fmi_export::export_fmi2!(model::EmaModel, model_exchange);
 fmi_export::export_fmi3!(model::EmaModel);

@@ -3,11 +3,13 @@
 //! values, range checks, get/set, initialisation and one communication step. The FMI plumbing
 //! lives in `crate::fmi`.
 
-use super::actuator::{Actuator, Drive, Flows, N_STATE, State, ix};
+use super::actuator::{Actuator, Drive, Flows, Loss, N_LOSS, N_STATE, State, ix};
 use super::elements::brake::Armature;
 use super::solver::{self, Cursor};
 use super::variables::{self, GUID, Inputs, Outputs, Parameters, VARIABLES};
-use fmi_export::contract::{Causality, FmuModel, StepError, VarInfo, VarType};
+use fmi_export::contract::{
+    Causality, ContinuousState, EventUpdate, FmuModel, ModelExchange, StepError, VarInfo, VarType,
+};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -24,6 +26,8 @@ pub struct EmaModel {
     /// What the inputs make of the actuator, kept up to date when an input is set.
     drive: Option<Drive>,
     state: State,
+    /// The derivative of the state at the current point (Model Exchange reads it).
+    rates: State,
     stored_at_start: f64,
     outputs: Outputs,
     /// Time (s) the state belongs to.
@@ -44,6 +48,7 @@ impl EmaModel {
             actuator: None,
             drive: None,
             state: [0.0; N_STATE],
+            rates: [0.0; N_STATE],
             stored_at_start: 0.0,
             outputs: Outputs::default(),
             time: 0.0,
@@ -155,26 +160,86 @@ impl EmaModel {
         }
     }
 
-    /// The drive and the outputs for the current inputs and state.
+    /// The drive and the outputs for the current inputs and state. Between steps the
+    /// installation geometry is the expansion the step ended with (the cursor's), so an output
+    /// that does not read the changed input keeps every bit; else it is expanded at the state.
     fn refresh_outputs(&mut self) {
         if let Some(a) = &self.actuator {
             let drive = a.drive(&self.inputs, self.armature.engaged);
-            self.outputs = Self::outputs_at(a, &self.state, &drive, self.stored_at_start);
+            let g = match &self.cursor {
+                Some(c) => c.geometry,
+                None => a.rlc.expansion(self.state[ix::SURFACE_ANGLE]),
+            };
+            let p = solver::point(a, &drive, &self.state, &g);
+            self.outputs =
+                Self::compute_outputs(&p.x, &p.dx, &p.flows, p.stored, self.stored_at_start);
+            self.rates = p.dx;
             self.drive = Some(drive);
         }
     }
 
-    fn outputs_at(a: &Actuator, x: &State, drive: &Drive, stored0: f64) -> Outputs {
-        let g = a.rlc.expansion(x[ix::SURFACE_ANGLE]);
-        let mut dx = [0.0; N_STATE];
-        let flows = a.evaluate_near(x, drive, &g, &mut dx);
-        Self::compute_outputs(
-            x,
-            &dx,
-            &flows,
-            a.stored_energy_at_length(x, g.l[0]),
-            stored0,
-        )
+    /// `Err` with the reason when the solution at `x` (outputs `outputs`, time `t`) is no
+    /// longer valid: a stop pressed beyond its elastic range, or an energy residual beyond
+    /// `energy_residual_tolerance` of the energy throughput (the integration diverged).
+    fn check_validity(
+        &self,
+        a: &Actuator,
+        x: &State,
+        outputs: &Outputs,
+        t: f64,
+    ) -> Result<(), String> {
+        if let Some(excess) = a.stops.excess(x[ix::SURFACE_ANGLE]) {
+            return Err(format!(
+                "at t = {t} s the surface is at theta = {} rad, {excess:.4} rad beyond its stop \
+                 (stop_angle_min = {} rad, stop_angle_max = {} rad, stop_deflection_limit = {} rad): \
+                 hinge_moment = {} N.m is more than the actuator and its stops hold; the model \
+                 is not valid there",
+                x[ix::SURFACE_ANGLE],
+                a.stops.min,
+                a.stops.max,
+                a.stops.deflection_limit,
+                self.inputs.hinge_moment
+            ));
+        }
+        let throughput = outputs.energy_supplied.abs()
+            + outputs.work_load.abs()
+            + outputs.energy_dissipated.abs()
+            + outputs.energy_stored
+            + self.stored_at_start;
+        let allowed = self.params.energy_residual_tolerance * throughput + 1e-3;
+        // a NaN residual fails too
+        let balanced = outputs.energy_residual.abs() <= allowed;
+        if !balanced {
+            return Err(format!(
+                "the solution diverged by t = {t} s: energy_residual = {:e} J exceeds \
+                 {:e} J (energy_residual_tolerance = {:e} of the energy throughput {:e} J, + 1 mJ); \
+                 the integration is unstable (solver_step = {} s in Co-Simulation, the \
+                 importer's tolerance in Model Exchange) or the inputs drive the model beyond \
+                 its validity",
+                outputs.energy_residual,
+                allowed,
+                self.params.energy_residual_tolerance,
+                throughput,
+                self.params.solver_step
+            ));
+        }
+        Ok(())
+    }
+
+    /// The value of a Model Exchange local (a state no output shows, or a derivative no output
+    /// is) at state `x` with derivative `dx`.
+    fn local_value(vr: u32, x: &State, dx: &State) -> Option<f64> {
+        let states = <Self as ModelExchange>::states();
+        states
+            .iter()
+            .position(|s| s.state == vr)
+            .map(|k| x[k])
+            .or_else(|| {
+                states
+                    .iter()
+                    .position(|s| s.derivative == vr)
+                    .map(|k| dx[k])
+            })
     }
 
     /// Reads a design file (`name = value` per parameter) over the start values; `Err` names
@@ -333,10 +398,14 @@ impl FmuModel for EmaModel {
                 let stored = a.stored_energy(&x);
                 return Self::compute_outputs(&x, &dx, &f, stored, stored)
                     .get_real(vr)
+                    .or_else(|| Self::local_value(vr, &x, &dx))
                     .unwrap_or(f64::NAN);
             }
         }
-        self.outputs.get_real(vr).unwrap_or(f64::NAN)
+        self.outputs
+            .get_real(vr)
+            .or_else(|| Self::local_value(vr, &self.state, &self.rates))
+            .unwrap_or(f64::NAN)
     }
 
     fn get_integer(&self, vr: u32) -> i32 {
@@ -401,6 +470,7 @@ impl FmuModel for EmaModel {
         self.armature = Armature::settled(self.inputs.brake_release);
         self.cursor = None;
         self.state = [0.0; N_STATE];
+        self.rates = [0.0; N_STATE];
         self.stored_at_start = a.stored_energy(&self.state);
         self.actuator = Some(a);
         self.refresh_outputs();
@@ -459,47 +529,14 @@ impl FmuModel for EmaModel {
             None => drive_now,
         };
         let x = end.x;
-        if let Some(excess) = a.stops.excess(x[ix::SURFACE_ANGLE]) {
-            self.cursor = None;
-            return Err(StepError::Error(format!(
-                "at t = {} s the surface is at theta = {} rad, {excess:.4} rad beyond its stop \
-                 (stop_angle_min = {} rad, stop_angle_max = {} rad, stop_deflection_limit = {} rad): \
-                 hinge_moment = {} N.m is more than the actuator and its stops hold; the model \
-                 is not valid there",
-                time + step,
-                x[ix::SURFACE_ANGLE],
-                a.stops.min,
-                a.stops.max,
-                a.stops.deflection_limit,
-                self.inputs.hinge_moment
-            )));
-        }
         let outputs =
             Self::compute_outputs(&x, &end.dx, &end.flows, end.stored, self.stored_at_start);
-        let throughput = outputs.energy_supplied.abs()
-            + outputs.work_load.abs()
-            + outputs.energy_dissipated.abs()
-            + outputs.energy_stored
-            + self.stored_at_start;
-        let allowed = self.params.energy_residual_tolerance * throughput + 1e-3;
-        // a NaN residual fails too
-        let balanced = outputs.energy_residual.abs() <= allowed;
-        if !balanced {
+        if let Err(message) = self.check_validity(a, &x, &outputs, time + step) {
             self.cursor = None;
-            return Err(StepError::Error(format!(
-                "the solution diverged in the step to t = {} s: energy_residual = {:e} J exceeds \
-                 {:e} J (energy_residual_tolerance = {:e} of the energy throughput {:e} J, + 1 mJ); \
-                 the integration is unstable (solver_step = {} s) or the inputs drive the model \
-                 beyond its validity",
-                time + step,
-                outputs.energy_residual,
-                allowed,
-                self.params.energy_residual_tolerance,
-                throughput,
-                self.params.solver_step
-            )));
+            return Err(StepError::Error(message));
         }
         self.outputs = outputs;
+        self.rates = end.dx;
         self.state = x;
         self.time = time + step;
         self.armature = armature;
@@ -522,5 +559,229 @@ impl FmuModel for EmaModel {
 
     fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
         postcard::from_bytes(bytes).map_err(|e| format!("not an EMA model state: {e}"))
+    }
+}
+
+/// The variables of the state vector, in the order of its indices [`ix`]: the variable that
+/// holds each state and the one that holds its derivative. A state added to the vector without
+/// its variables here leaves an empty entry, which [`ModelExchange::states`] refuses (and the
+/// unit test below catches).
+fn state_variable_names() -> [(&'static str, &'static str); N_STATE] {
+    let mut names = [("", ""); N_STATE];
+    names[ix::CURRENT] = ("motor_current", "der(motor_current)");
+    names[ix::INTEGRATOR] = ("current_integrator", "der(current_integrator)");
+    names[ix::MOTOR_ANGLE] = ("motor_angle", "motor_speed");
+    names[ix::MOTOR_SPEED] = ("motor_speed", "der(motor_speed)");
+    names[ix::SCREW_ANGLE] = ("screw_angle", "screw_speed");
+    names[ix::SCREW_SPEED] = ("screw_speed", "der(screw_speed)");
+    names[ix::ROD_POSITION] = ("rod_position", "rod_velocity");
+    names[ix::ROD_VELOCITY] = ("rod_velocity", "der(rod_velocity)");
+    names[ix::SURFACE_ANGLE] = ("theta", "theta_dot");
+    names[ix::SURFACE_RATE] = ("theta_dot", "der(theta_dot)");
+    names[ix::SPEED_DEMAND] = ("speed_demand", "der(speed_demand)");
+    names[ix::ENERGY_SUPPLIED] = ("energy_supplied", "supply_power");
+    names[ix::WORK_LOAD] = ("work_load", "der(work_load)");
+    use Loss::*;
+    let losses: [(Loss, &str, &str); N_LOSS] = [
+        (
+            PdeConduction,
+            "energy_loss_pde_conduction",
+            "power_loss_pde_conduction",
+        ),
+        (
+            PdeSwitching,
+            "energy_loss_pde_switching",
+            "power_loss_pde_switching",
+        ),
+        (Winding, "energy_loss_winding", "power_loss_winding"),
+        (
+            MotorViscous,
+            "energy_loss_motor_viscous",
+            "power_loss_motor_viscous",
+        ),
+        (Brake, "energy_loss_brake", "power_loss_brake"),
+        (
+            GearFriction,
+            "energy_loss_gear_friction",
+            "power_loss_gear_friction",
+        ),
+        (
+            GearDamping,
+            "energy_loss_gear_damping",
+            "power_loss_gear_damping",
+        ),
+        (
+            ScrewFriction,
+            "energy_loss_screw_friction",
+            "power_loss_screw_friction",
+        ),
+        (
+            ScrewDamping,
+            "energy_loss_screw_damping",
+            "power_loss_screw_damping",
+        ),
+        (NoBack, "energy_loss_noback", "power_loss_noback"),
+        (Seal, "energy_loss_seal", "power_loss_seal"),
+        (
+            AttachmentDamping,
+            "energy_loss_attachment_damping",
+            "power_loss_attachment_damping",
+        ),
+        (
+            HingeDamping,
+            "energy_loss_hinge_damping",
+            "power_loss_hinge_damping",
+        ),
+        (Stop, "energy_loss_stop", "power_loss_stop"),
+    ];
+    for (loss, energy, power) in losses {
+        names[ix::LOSSES + loss as usize] = (energy, power);
+    }
+    names
+}
+
+/// A time at or past `due` (s): the importer steps to a time event exactly, up to round-off.
+fn reached(time: f64, due: f64) -> bool {
+    due <= time + 1e-12 * time.abs().max(1.0)
+}
+
+/// Model Exchange: the importer integrates the whole state vector (physical states, the
+/// controller's, the energy integrals) with the same derivative function as the Co-Simulation
+/// solver ([`Actuator::evaluate_near`], the geometry expanded at the state). No event
+/// indicators: stick–slip, diodes, contacts and stops are laws of the state alone (see the
+/// model description); the brake armature's switch after its coil delay is a time event.
+impl ModelExchange for EmaModel {
+    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+
+    fn states() -> &'static [ContinuousState] {
+        static STATES: std::sync::OnceLock<Vec<ContinuousState>> = std::sync::OnceLock::new();
+        STATES.get_or_init(|| {
+            let vr = |name: &str, k: usize| {
+                variables::by_name(name)
+                    .filter(|v| v.ty == VarType::Real)
+                    .unwrap_or_else(|| {
+                        panic!("state {k} of the state vector: no Real variable named `{name}`")
+                    })
+                    .vr
+            };
+            state_variable_names()
+                .iter()
+                .enumerate()
+                .map(|(k, (state, derivative))| ContinuousState {
+                    state: vr(state, k),
+                    derivative: vr(derivative, k),
+                })
+                .collect()
+        })
+    }
+
+    fn set_time(&mut self, time: f64) {
+        self.time = time;
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.state);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.state.copy_from_slice(x);
+        // the Co-Simulation solver's point is not this state's
+        self.cursor = None;
+        self.refresh_outputs();
+    }
+
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), String> {
+        if self.actuator.is_none() {
+            return Err("the model is not initialised".into());
+        }
+        dx.copy_from_slice(&self.rates);
+        Ok(())
+    }
+
+    /// Scales of the states from the design: positions at the end of the stroke (the surface
+    /// at its stop), speeds at the motor's speed limit, the current at stall, the PI integrator
+    /// at the bus voltage, energies at the motor's stall torque over the whole stroke.
+    fn nominals(&self, nominal: &mut [f64]) {
+        nominal.fill(1.0);
+        let Ok(a) = Actuator::new(&self.params) else {
+            return;
+        };
+        let theta = a.stops.max.abs().max(a.stops.min.abs());
+        let rod = a.rlc.extension(theta).abs().max(1e-6);
+        let screw = rod / a.screw_ratio;
+        let motor = screw * a.gear_ratio();
+        let motor_speed = self.params.ctrl_speed_limit.abs().max(1e-6);
+        let per_motor_radian = motor_speed / motor;
+        let energy = (self.params.motor_stall_torque * motor).abs().max(1e-6);
+        let mut n = [energy; N_STATE];
+        n[ix::CURRENT] = self.params.motor_stall_current.abs().max(1e-6);
+        n[ix::INTEGRATOR] = self.inputs.supply_voltage.abs().max(1.0);
+        n[ix::MOTOR_ANGLE] = motor;
+        n[ix::MOTOR_SPEED] = motor_speed;
+        n[ix::SCREW_ANGLE] = screw;
+        n[ix::SCREW_SPEED] = screw * per_motor_radian;
+        n[ix::ROD_POSITION] = rod;
+        n[ix::ROD_VELOCITY] = rod * per_motor_radian;
+        n[ix::SURFACE_ANGLE] = theta;
+        n[ix::SURFACE_RATE] = theta * per_motor_radian;
+        n[ix::SPEED_DEMAND] = motor_speed;
+        nominal.copy_from_slice(&n);
+    }
+
+    fn event_indicators(&self, _z: &mut [f64]) {}
+
+    /// The brake armature moves when its coil delay has run out (a time event); inputs set in
+    /// Event Mode have already acted.
+    fn update_discrete_states(&mut self) -> Result<EventUpdate, String> {
+        let mut values_changed = false;
+        if self
+            .armature
+            .switch_at
+            .is_some_and(|due| reached(self.time, due))
+        {
+            self.armature.switch();
+            self.cursor = None;
+            self.refresh_outputs();
+            values_changed = true;
+        }
+        Ok(EventUpdate {
+            values_changed,
+            states_changed: false,
+            next_time_event: self.armature.switch_at,
+        })
+    }
+
+    fn completed_integrator_step(&mut self) -> Result<bool, String> {
+        let a = self
+            .actuator
+            .as_ref()
+            .ok_or_else(|| "the model is not initialised".to_string())?;
+        self.check_validity(a, &self.state, &self.outputs, self.time)?;
+        // an armature due now (the importer stepped past it without stopping) asks for the event
+        Ok(self
+            .armature
+            .switch_at
+            .is_some_and(|due| reached(self.time, due)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_state_has_its_variable_and_its_derivative() {
+        let states = <EmaModel as ModelExchange>::states();
+        assert_eq!(states.len(), N_STATE);
+        for (k, s) in states.iter().enumerate() {
+            assert_ne!(s.state, s.derivative, "state {k}");
+        }
+        // the derivative of an angle is its speed, of an energy integral its power
+        let name = |vr: u32| variables::by_vr(vr).unwrap().name;
+        assert_eq!(name(states[ix::SURFACE_ANGLE].derivative), "theta_dot");
+        assert_eq!(
+            name(states[ix::LOSSES + Loss::Stop as usize].derivative),
+            "power_loss_stop"
+        );
     }
 }

@@ -63,8 +63,32 @@ pub fn model_description_as(params: &Parameters, version: FmiVersion) -> String 
     match version {
         FmiVersion::Fmi2 => fmi2,
         FmiVersion::Fmi3 => {
+            // Co-Simulation only: the knowns are the inputs, the unknowns the outputs and the
+            // calculated parameters (no states are declared)
             let s = model_structure();
-            model_description::to_fmi3(&fmi2, &s.outputs, &s.initial_unknowns)
+            let is_input = |vr: &u32| {
+                variables::by_vr(*vr)
+                    .is_some_and(|v| v.causality == fmi_export::contract::Causality::Input)
+            };
+            let is_state = |vr: u32| {
+                s.states.iter().any(|(x, dx)| *x == vr || *dx == vr)
+                    && variables::by_vr(vr)
+                        .is_some_and(|v| v.causality == fmi_export::contract::Causality::Local)
+            };
+            let on_inputs = |unknowns: &[model_description::Dependencies]| {
+                unknowns
+                    .iter()
+                    .filter(|(vr, _)| !is_state(*vr))
+                    .map(|(vr, deps)| (*vr, deps.iter().copied().filter(is_input).collect()))
+                    .collect::<Vec<_>>()
+            };
+            let initial: Vec<model_description::Dependencies> = s
+                .initial_unknowns
+                .iter()
+                .filter(|(vr, _)| !is_state(*vr))
+                .cloned()
+                .collect();
+            model_description::to_fmi3(&fmi2, &on_inputs(&s.outputs), &initial)
                 .expect("the stamped FMI 2.0 description converts")
         }
     }
@@ -80,28 +104,46 @@ pub fn model_description(params: &Parameters) -> String {
     })
     .expect("the embedded template is valid XML");
     let s = model_structure();
-    model_description::with_model_structure(&stamped, &s.outputs, &s.initial_unknowns)
-        .expect("the derived structure names the template's variables")
+    let with_states = model_description::with_derivatives(&stamped, &s.states)
+        .expect("the model's states name the template's variables");
+    model_description::with_full_model_structure(
+        &with_states,
+        &s.outputs,
+        &s.derivatives,
+        &s.initial_unknowns,
+    )
+    .expect("the derived structure names the template's variables")
 }
 
 /// The model's `<ModelStructure>` dependencies (value references), derived once per process:
 /// they are the model's, not the design's.
 pub struct Structure {
+    /// Dependencies on the inputs and (Model Exchange) the continuous states.
     pub outputs: Vec<model_description::Dependencies>,
+    /// Model Exchange: each state derivative, in the order of the state vector.
+    pub derivatives: Vec<model_description::Dependencies>,
     pub initial_unknowns: Vec<model_description::Dependencies>,
+    /// Value references of each continuous state and its derivative.
+    pub states: Vec<(u32, u32)>,
 }
 
 pub fn model_structure() -> &'static Structure {
     static STRUCTURE: std::sync::OnceLock<Structure> = std::sync::OnceLock::new();
     STRUCTURE.get_or_init(|| {
-        let s = fmi_export::structure::derive::<EmaModel>()
+        let s = fmi_export::structure::derive_model_exchange::<EmaModel>()
             .expect("the EMA instantiates without resources");
         let pairs = |u: Vec<fmi_export::structure::Unknown>| {
             u.into_iter().map(|u| (u.vr, u.dependencies)).collect()
         };
+        use fmi_export::contract::ModelExchange;
         Structure {
             outputs: pairs(s.outputs),
+            derivatives: pairs(s.derivatives),
             initial_unknowns: pairs(s.initial_unknowns),
+            states: EmaModel::states()
+                .iter()
+                .map(|x| (x.state, x.derivative))
+                .collect(),
         }
     })
 }

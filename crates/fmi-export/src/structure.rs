@@ -23,7 +23,13 @@
 //! with it, and a change below [`ROUND_OFF`] of the output's largest magnitude over the probe
 //! points is taken for round-off, not a dependency.
 
-use crate::contract::{Causality, FmuModel, VarInfo, VarType, Variability};
+//! - **Derivatives** (Model Exchange, [`derive_model_exchange`]): at each probe point each
+//!   continuous state and each input is changed and the derivatives read again; the outputs'
+//!   dependencies then also list the states they read (the knowns of Model Exchange are the
+//!   inputs and the continuous states), and the initial unknowns include the states and their
+//!   derivatives, as FMI 2.0 §2.2.8 requires.
+
+use crate::contract::{Causality, FmuModel, ModelExchange, VarInfo, VarType, Variability};
 
 /// One `<Unknown>`: a variable and the value references of the knowns it depends on.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -36,8 +42,12 @@ pub struct Unknown {
 /// The dependencies of `<ModelStructure>`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ModelStructure {
-    /// Every output, in the order of the variable table; dependencies on inputs.
+    /// Every output, in the order of the variable table; dependencies on inputs (and, for
+    /// Model Exchange, continuous states).
     pub outputs: Vec<Unknown>,
+    /// Model Exchange: every state derivative in the order of the states; dependencies on
+    /// inputs and continuous states. Empty for Co-Simulation only.
+    pub derivatives: Vec<Unknown>,
     /// Every output and calculated parameter; dependencies on inputs and exact parameters.
     pub initial_unknowns: Vec<Unknown>,
 }
@@ -218,12 +228,13 @@ pub fn is_initial_known(v: &VarInfo) -> bool {
 
 /// The outputs' dependencies on the inputs at the model's probe points.
 fn output_dependencies<M: FmuModel>(points: &[M]) -> Vec<Unknown> {
+    feedthrough(points, |v| v.causality == Causality::Output)
+}
+
+/// The dependencies of the unknowns `is_unknown` on the inputs at the probe points.
+fn feedthrough<M: FmuModel>(points: &[M], is_unknown: impl Fn(&VarInfo) -> bool) -> Vec<Unknown> {
     let all: Vec<&M> = points.iter().collect();
-    let mut probe = Probe::new(
-        |v| v.causality == Causality::Output,
-        |v| v.causality == Causality::Input,
-        &all,
-    );
+    let mut probe = Probe::new(is_unknown, |v| v.causality == Causality::Input, &all);
     for point in points {
         let base = probe.read(point);
         for j in 0..probe.knowns.len() {
@@ -244,12 +255,16 @@ fn initialised<M: FmuModel>(model: &M, start_time: f64) -> Option<M> {
 
 /// The initial unknowns' dependencies on the knowns of initialisation; `points` set the
 /// unknowns' magnitudes.
-fn initial_dependencies<M: FmuModel>(instantiated: &M, points: &[M]) -> Vec<Unknown> {
+fn initial_dependencies<M: FmuModel>(
+    instantiated: &M,
+    points: &[M],
+    also_unknown: &[u32],
+) -> Vec<Unknown> {
     let is_unknown = |v: &VarInfo| {
         matches!(
             v.causality,
             Causality::Output | Causality::CalculatedParameter
-        )
+        ) || (v.ty == VarType::Real && also_unknown.contains(&v.vr))
     };
     let knowns: Vec<&VarInfo> = M::variables()
         .iter()
@@ -298,13 +313,101 @@ fn initial_dependencies<M: FmuModel>(instantiated: &M, points: &[M]) -> Vec<Unkn
 /// Derives the model's `<ModelStructure>`; `Err` when the model cannot be instantiated
 /// without resources.
 pub fn derive<M: FmuModel>() -> Result<ModelStructure, String> {
+    let (instantiated, points) = probe_points::<M>()?;
+    Ok(ModelStructure {
+        outputs: output_dependencies(&points),
+        derivatives: Vec::new(),
+        initial_unknowns: initial_dependencies(&instantiated, &points, &[]),
+    })
+}
+
+/// The probe points and the instantiated start point, initialised.
+fn probe_points<M: FmuModel>() -> Result<(M, Vec<M>), String> {
     let instantiated = M::probe_instance()?;
     let mut points = M::probe_points();
     if let Some(m) = initialised(&instantiated, 0.0) {
         points.push(m);
     }
+    Ok((instantiated, points))
+}
+
+/// Copies of `model` with continuous state `k` changed by the steps of [`changed`] (states
+/// have no range).
+fn with_state_changed<M: ModelExchange>(model: &M, k: usize) -> Vec<M> {
+    let n = M::states().len();
+    let mut x = vec![0.0; n];
+    model.continuous_states(&mut x);
+    let scale = x[k].abs().max(1.0);
+    [1e-6, 1e-3, 0.1]
+        .into_iter()
+        .flat_map(|r| [x[k] + r * scale, x[k] - r * scale])
+        .map(|value| {
+            let mut changed = x.clone();
+            changed[k] = value;
+            let mut m = model.clone();
+            m.set_continuous_states(&changed);
+            m
+        })
+        .collect()
+}
+
+/// [`derive`] for a model that also provides Model Exchange: with `<Derivatives>`, the
+/// outputs' dependencies on the states and the states and derivatives among the initial
+/// unknowns.
+pub fn derive_model_exchange<M: ModelExchange>() -> Result<ModelStructure, String> {
+    let (instantiated, points) = probe_points::<M>()?;
+    let states = M::states();
+    let is_derivative =
+        |v: &VarInfo| v.ty == VarType::Real && states.iter().any(|s| s.derivative == v.vr);
+    let mut outputs = output_dependencies(&points);
+    let mut derivatives = feedthrough(&points, is_derivative);
+    // in the order of the states
+    derivatives.sort_by_key(|u| states.iter().position(|s| s.derivative == u.vr));
+    // dependencies on the states: each state changed at each point
+    let all: Vec<&M> = points.iter().collect();
+    for (unknowns, is_unknown) in [
+        (
+            &mut outputs,
+            &(|v: &VarInfo| v.causality == Causality::Output) as &dyn Fn(&VarInfo) -> bool,
+        ),
+        (&mut derivatives, &is_derivative),
+    ] {
+        let mut probe = Probe::new(is_unknown, |_| false, &all);
+        probe.depends = vec![vec![false; states.len()]; probe.unknowns.len()];
+        for point in &points {
+            let base = probe.read(point);
+            for k in 0..states.len() {
+                for changed in with_state_changed(point, k) {
+                    let after = probe.read(&changed);
+                    probe.compare(k, &base, &after);
+                }
+            }
+        }
+        for (row, depends) in probe.unknowns.iter().zip(&probe.depends) {
+            let unknown = unknowns
+                .iter_mut()
+                .find(|u| u.vr == row.vr)
+                .expect("the same unknowns");
+            unknown.dependencies.extend(
+                states
+                    .iter()
+                    .zip(depends)
+                    .filter(|(_, d)| **d)
+                    .map(|(s, _)| s.state),
+            );
+            // inputs and states, in the order of the variable table
+            let position = |vr: &u32| M::variables().iter().position(|v| v.vr == *vr);
+            unknown.dependencies.sort_by_key(position);
+            unknown.dependencies.dedup();
+        }
+    }
+    let also: Vec<u32> = states
+        .iter()
+        .flat_map(|s| [s.state, s.derivative])
+        .collect();
     Ok(ModelStructure {
-        outputs: output_dependencies(&points),
-        initial_unknowns: initial_dependencies(&instantiated, &points),
+        outputs,
+        derivatives,
+        initial_unknowns: initial_dependencies(&instantiated, &points, &also),
     })
 }

@@ -383,20 +383,25 @@ pub fn with_model_structure(
     outputs: &[Dependencies],
     initial_unknowns: &[Dependencies],
 ) -> Result<String, Error> {
+    with_full_model_structure(xml, outputs, &[], initial_unknowns)
+}
+
+/// [`with_model_structure`] with `<Derivatives>` (Model Exchange) between `<Outputs>` and
+/// `<InitialUnknowns>`, in the order given (the order of the state vector).
+pub fn with_full_model_structure(
+    xml: &str,
+    outputs: &[Dependencies],
+    derivatives: &[Dependencies],
+    initial_unknowns: &[Dependencies],
+) -> Result<String, Error> {
     let md = parse(xml)?;
-    let index = |vr: u32| -> Result<usize, Error> {
-        md.variables()
-            .iter()
-            .position(|v| v.value_reference == vr)
-            .map(|k| k + 1)
-            .ok_or_else(|| {
-                Error(format!(
-                    "ModelStructure: no variable has value reference {vr}"
-                ))
-            })
-    };
+    let index = |vr: u32| index_of(&md, vr);
     let mut fragment = String::from("<ModelStructure>\n");
-    for (element, unknowns) in [("Outputs", outputs), ("InitialUnknowns", initial_unknowns)] {
+    for (element, unknowns, sorted) in [
+        ("Outputs", outputs, true),
+        ("Derivatives", derivatives, false),
+        ("InitialUnknowns", initial_unknowns, true),
+    ] {
         if unknowns.is_empty() {
             continue;
         }
@@ -410,7 +415,9 @@ pub fn with_model_structure(
             let list: Vec<String> = indices.iter().map(usize::to_string).collect();
             rows.push((index(*vr)?, list.join(" ")));
         }
-        rows.sort_unstable();
+        if sorted {
+            rows.sort_unstable();
+        }
         fragment += &format!("    <{element}>\n");
         for (k, deps) in rows {
             fragment += &format!("      <Unknown index=\"{k}\" dependencies=\"{deps}\"/>\n");
@@ -419,6 +426,55 @@ pub fn with_model_structure(
     }
     fragment += "  </ModelStructure>";
     replace_element(xml, "ModelStructure", &fragment)
+}
+
+/// 1-based index into `<ModelVariables>` of the variable with value reference `vr`.
+fn index_of(md: &ModelDescription, vr: u32) -> Result<usize, Error> {
+    md.variables()
+        .iter()
+        .position(|v| v.value_reference == vr)
+        .map(|k| k + 1)
+        .ok_or_else(|| {
+            Error(format!(
+                "ModelStructure: no variable has value reference {vr}"
+            ))
+        })
+}
+
+/// `xml` with the `derivative` attribute (FMI 2.0: the 1-based index of the state) on the
+/// `<Real>` of each derivative variable of `states` (pairs of value references: state,
+/// derivative); an existing `derivative` attribute is replaced.
+pub fn with_derivatives(xml: &str, states: &[(u32, u32)]) -> Result<String, Error> {
+    let md = parse(xml)?;
+    let mut of_derivative = std::collections::HashMap::new();
+    for &(state, derivative) in states {
+        of_derivative.insert(derivative, index_of(&md, state)?.to_string());
+        index_of(&md, derivative)?;
+    }
+    let xml_error = |e: &dyn fmt::Display| Error(format!("model description: {e}"));
+    let mut reader = Reader::from_str(xml);
+    let mut writer = Writer::new(Vec::new());
+    let mut pending: Option<String> = None;
+    loop {
+        let event = reader.read_event().map_err(|e| xml_error(&e))?;
+        let out = match event {
+            Event::Eof => break,
+            Event::Start(ref e) if e.name().as_ref() == "ScalarVariable" => {
+                let vr: u32 = attribute(e, "valueReference")?
+                    .parse()
+                    .map_err(|e| xml_error(&e))?;
+                pending = of_derivative.get(&vr).cloned();
+                event
+            }
+            Event::Empty(ref e) if e.name().as_ref() == "Real" => match pending.take() {
+                Some(index) => Event::Empty(with_attr(e, "derivative", &index)),
+                None => event,
+            },
+            _ => event,
+        };
+        writer.write_event(out).map_err(|e| xml_error(&e))?;
+    }
+    String::from_utf8(writer.into_inner()).map_err(|e| xml_error(&e))
 }
 
 /// `xml` with the element `name` (a child of the root) replaced by the text `fragment`, or
@@ -512,8 +568,35 @@ pub fn to_fmi3(
     // attributes of the <ScalarVariable> being converted
     let mut variable: Option<Vec<(String, String)>> = None;
     let mut in_variable = false;
+    // a comment (with the whitespace around it) held back until the element it documents is
+    // known: the comment of <ModelExchange> goes with it
+    let mut held: Vec<Event<'static>> = Vec::new();
     loop {
         let event = reader.read_event().map_err(|e| xml_error(&e))?;
+        match &event {
+            Event::Comment(_) => {
+                held.push(event.into_owned());
+                continue;
+            }
+            Event::Text(_) if !held.is_empty() => {
+                held.push(event.into_owned());
+                continue;
+            }
+            Event::Empty(e) if e.name().as_ref() == "ModelExchange" => {
+                // FMI 3.0 variant: Co-Simulation only; keep the whitespace before the comment
+                held.truncate(1);
+                held.retain(|e| matches!(e, Event::Text(_)));
+                for e in held.drain(..) {
+                    writer.write_event(e).map_err(|e| xml_error(&e))?;
+                }
+                continue;
+            }
+            _ => {
+                for e in held.drain(..) {
+                    writer.write_event(e).map_err(|e| xml_error(&e))?;
+                }
+            }
+        }
         let out = match event {
             Event::Eof => break,
             Event::Start(ref e) if e.name().as_ref() == "fmiModelDescription" => {
@@ -574,6 +657,11 @@ pub fn to_fmi3(
                 }
                 let mut string_start = None;
                 for (key, value) in attributes(e)? {
+                    if key == "derivative" {
+                        // FMI 3.0 names the state by value reference; this variant is
+                        // Co-Simulation only and declares no states
+                        continue;
+                    }
                     if ty == "String" && key == "start" {
                         string_start = Some(value);
                     } else {
