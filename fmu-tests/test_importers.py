@@ -1,10 +1,12 @@
-"""Every kind of FMU the tool writes — FMI 2.0 Co-Simulation (EMA.fmu) and FMI 3.0
-Co-Simulation (EMA3.fmu, ``ema-size export --fmi 3``) — through every importer that applies:
-fmpy (validation and simulation), the Modelica Association's reference importer fmusim
-(simulation, FMU-state serialisation across two runs) and the FMU Compliance Checker
-(FMI 1.0/2.0 only: it cannot read an FMI 3.0 FMU). libcosim runs the FMI 2.0 FMU in
-test_libcosim.py. Each run of the rudder case must give the trajectory of fmpy on the FMI 2.0
-FMU within 1e-9 rad.
+"""Every kind of FMU the tool writes — FMI 2.0 Co-Simulation and Model Exchange (EMA.fmu, one
+binary for both) and FMI 3.0 Co-Simulation (EMA3.fmu, ``ema-size export --fmi 3``) — through
+every importer that applies: fmpy (validation and simulation; CVODE for Model Exchange), the
+Modelica Association's reference importer fmusim (simulation, FMU-state serialisation across
+two runs; CVODE for Model Exchange) and the FMU Compliance Checker (FMI 1.0/2.0 only: it cannot
+read an FMI 3.0 FMU; its Model Exchange run is explicit Euler). libcosim runs the FMI 2.0 FMU in
+test_libcosim.py. Each Co-Simulation run of the rudder case must give the trajectory of fmpy on
+the FMI 2.0 FMU within 1e-9 rad, each Model Exchange run (another integrator: the importer's)
+within 1e-4 rad.
 """
 
 import subprocess
@@ -18,7 +20,12 @@ from fmpy.validation import validate_fmu
 from conftest import (CASE_DT, CASE_HINGE_MOMENT, CASE_STOP, CASE_THETA_REF, FMUCHECK, FMUSIM,
                       case_study_input)
 
-THETA_TOL = 1e-9  # rad
+THETA_TOL = 1e-9  # rad, Co-Simulation: the same solver in the FMU
+THETA_TOL_ME = 1e-4  # rad, Model Exchange: the importer's integrator
+# The compliance checker integrates Model Exchange with explicit Euler at its -h: inside Euler's
+# stability limit on the stiff modes (gear mesh about 2.4e4 rad/s, the current loop) and fine
+# enough that the energy balance the FMU checks at each step holds (1e-5 s does not).
+FMUCHECK_ME_STEP = 2e-6  # s
 
 
 @dataclass
@@ -28,9 +35,14 @@ class Kind:
     fmi_version: str
     interface: str  # "cs" or "me"
 
+    @property
+    def theta_tol(self):
+        return THETA_TOL if self.interface == "cs" else THETA_TOL_ME
+
 
 KINDS = {
     "fmi2-cs": ("fmu_path", "2.0", "cs"),
+    "fmi2-me": ("fmu_path", "2.0", "me"),
     "fmi3-cs": ("fmu3_path", "3.0", "cs"),
 }
 
@@ -54,8 +66,9 @@ def input_csv(tmp_path):
 
 
 def fmusim(kind, tmp_path, *args, out="out.csv"):
+    solver = ["--solver", "cvode"] if kind.interface == "me" else []
     result = subprocess.run(
-        [str(FMUSIM), "--interface-type", kind.interface, "--output-interval", repr(CASE_DT),
+        [str(FMUSIM), "--interface-type", kind.interface, *solver, "--output-interval", repr(CASE_DT),
          "--input-file", str(input_csv(tmp_path)), "--output-file", str(tmp_path / out),
          *args, str(kind.path)],
         capture_output=True, text=True, timeout=300)
@@ -73,7 +86,11 @@ def assert_theta_matches(time, theta, reference, tol=THETA_TOL):
 
 
 def test_fmpy_validates_the_model_description(kind):
-    assert read_model_description(str(kind.path)).fmiVersion == kind.fmi_version
+    md = read_model_description(str(kind.path))
+    assert md.fmiVersion == kind.fmi_version
+    if kind.interface == "me":
+        assert md.modelExchange is not None and md.coSimulation is not None
+        assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
     assert validate_fmu(str(kind.path)) == []
 
 
@@ -82,13 +99,13 @@ def test_fmpy_runs_the_rudder_case(kind, case_run):
                           else "ModelExchange", start_time=0.0, stop_time=CASE_STOP,
                           output_interval=CASE_DT, input=case_study_input(), output=["theta"])
     assert len(result) == len(case_run)
-    assert_theta_matches(result["time"], result["theta"], case_run)
+    assert_theta_matches(result["time"], result["theta"], case_run, kind.theta_tol)
 
 
 def test_fmusim_runs_the_rudder_case(kind, case_run, tmp_path):
     out = fmusim(kind, tmp_path, "--stop-time", repr(CASE_STOP))
     assert out["time"][-1] == pytest.approx(CASE_STOP)
-    assert_theta_matches(out["time"], out["theta"], case_run)
+    assert_theta_matches(out["time"], out["theta"], case_run, kind.theta_tol)
 
 
 def test_fmusim_continues_from_a_serialised_fmu_state(kind, case_run, tmp_path):
@@ -113,13 +130,17 @@ def test_the_compliance_checker_reports_nothing(kind, tmp_path):
                                 capture_output=True, text=True, timeout=300)
         assert "FMU version detection" in result.stdout + result.stderr
         return
+    # Model Exchange: Euler steps of FMUCHECK_ME_STEP, 1500 output points as Co-Simulation
+    step = FMUCHECK_ME_STEP if kind.interface == "me" else CASE_DT
     result = subprocess.run(
-        [str(FMUCHECK), "-k", kind.interface, "-s", repr(CASE_STOP), "-h", repr(CASE_DT),
+        [str(FMUCHECK), "-k", kind.interface, "-s", repr(CASE_STOP), "-h", repr(step),
+         "-n", str(round(CASE_STOP / CASE_DT)),
          "-i", str(input_csv(tmp_path)), "-o", str(tmp_path / "check.csv"), str(kind.path)],
         capture_output=True, text=True, timeout=300)
     report = result.stdout + result.stderr
     assert result.returncode == 0, report
     assert "0 Warning(s)" in report and "0 Error(s)" in report, report
+    assert "FMU status:Error" not in report and "FMU status:Warning" not in report, report
 
 
 def test_fmi3_description_is_the_fmi2_one_in_fmi3_terms(md, fmu3_path):
@@ -131,9 +152,16 @@ def test_fmi3_description_is_the_fmi2_one_in_fmi3_terms(md, fmu3_path):
     three = {v.name: (v.valueReference, v.type, v.causality, v.variability, v.unit,
                       v.start) for v in md3.modelVariables}
     assert three == two
-    deps = lambda unknowns: {u.variable.name: sorted(d.name for d in u.dependencies or [])
-                             for u in unknowns}
-    assert deps(md3.outputs) == deps(md.outputs)
-    assert deps(md3.initialUnknowns) == deps(md.initialUnknowns)
+    deps = lambda unknowns, keep=lambda d: True: {
+        u.variable.name: sorted(d.name for d in u.dependencies or [] if keep(d))
+        for u in unknowns}
+    # the FMI 3.0 FMU is Co-Simulation only: its outputs' knowns are the inputs (the FMI 2.0
+    # FMU's also list the states, the knowns of Model Exchange), and the states and derivatives
+    # that no output shows are no initial unknowns
+    assert deps(md3.outputs) == deps(md.outputs, lambda d: d.causality == "input")
+    me_only = {u.variable.name for u in md.initialUnknowns if u.variable.causality == "local"}
+    assert me_only and all(u.variable.causality != "local" for u in md3.initialUnknowns)
+    assert deps(md3.initialUnknowns) == {
+        k: v for k, v in deps(md.initialUnknowns).items() if k not in me_only}
     # fmpy reads FMI 3.0's canGetAndSetFMUState/canSerializeFMUState into its FMI 2.0 names
     assert md3.coSimulation.canGetAndSetFMUstate and md3.coSimulation.canSerializeFMUstate
