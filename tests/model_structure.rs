@@ -38,6 +38,18 @@ const SCENARIOS: &[Scenario] = &[
         stop: 1.0,
         inputs: common::drive_off_brake,
     },
+    // the rudder case: the hold against the load, where the motor shaft is held by its friction
+    // close to breaking away while the current holds the load, so the friction (the brake's
+    // residual drag, the mesh) reads K_T(Θ)·i: the magnets' temperature law
+    Scenario {
+        noback_enable: false,
+        stop: 1.5,
+        inputs: |_| Inputs {
+            theta_ref: 30f64.to_radians(),
+            hinge_moment: 3050.0,
+            ..Inputs::default()
+        },
+    },
     // a negative step against an aiding load, hot, then the drive off on the no-back
     Scenario {
         noback_enable: true,
@@ -139,7 +151,6 @@ fn name(vr: u32) -> &'static str {
 }
 
 #[test]
-#[ignore = "after the physics merge the probe declares energy_residual and a few temperature paths that these points do not show, and the model refuses to instantiate without resources: re-derive (issue 9 item 1)"]
 fn declared_output_dependencies_are_exact_at_other_points() {
     let declared = structure::derive::<EmaModel>().unwrap().outputs;
     let outs = of(Causality::Output);
@@ -186,7 +197,6 @@ fn declared_output_dependencies_are_exact_at_other_points() {
 }
 
 #[test]
-#[ignore = "after the physics merge the probe declares energy_residual and a few temperature paths that these points do not show, and the model refuses to instantiate without resources: re-derive (issue 9 item 1)"]
 fn declared_initial_dependencies_are_exact() {
     let declared = structure::derive::<EmaModel>().unwrap().initial_unknowns;
     let deps: BTreeSet<(u32, u32)> = declared
@@ -199,7 +209,7 @@ fn declared_initial_dependencies_are_exact() {
         .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
         .collect();
     // bases: the start values, no bus voltage, the drive off, a cold and a hot actuator
-    let start = EmaModel::instantiate(None).unwrap();
+    let start = EmaModel::probe_instance().unwrap();
     // (base, whether a parameter sits at a bound there)
     let mut bases = vec![(start.clone(), false)];
     for (input, value) in [
@@ -270,7 +280,10 @@ fn declared_initial_dependencies_are_exact() {
                     // parameter sits at a bound (a 100 m geometry rounds a rest force of 0 N
                     // to 5e-5 N)
                     let is_input = known.causality == Causality::Input;
-                    let changed = if is_input {
+                    // as the layer compares: NaN equals NaN
+                    let changed = if a.is_nan() || b.is_nan() {
+                        a.is_nan() != b.is_nan()
+                    } else if is_input {
                         *a != b
                     } else {
                         (a - b).abs() > round_off[k]
