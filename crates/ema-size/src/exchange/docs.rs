@@ -505,7 +505,12 @@ fn import(p: &mut Page, a: &Actuator, header: &model_description::Header) -> io:
         .map(|(k, _)| k.as_str())
         .filter(|k| matches!(*k, "CoSimulation" | "ModelExchange"))
         .collect();
-    let fmi_type = kinds.first().copied().unwrap_or("CoSimulation");
+    // Co-Simulation first where there is one: the FMU's own solver, the case's result
+    let fmi_type = if kinds.contains(&"CoSimulation") {
+        "CoSimulation"
+    } else {
+        kinds.first().copied().unwrap_or("CoSimulation")
+    };
     let other = if kinds.len() > 1 {
         format!(
             "  # or fmi_type=\"{}\"",
