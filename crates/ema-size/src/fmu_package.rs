@@ -51,7 +51,7 @@ impl FmiVersion {
     /// How the CLI names it.
     pub fn label(self) -> &'static str {
         match self {
-            FmiVersion::Fmi2 => "FMI 2.0 Co-Simulation",
+            FmiVersion::Fmi2 => "FMI 2.0 Model Exchange and Co-Simulation",
             FmiVersion::Fmi3 => "FMI 3.0 Co-Simulation",
         }
     }

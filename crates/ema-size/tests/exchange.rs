@@ -251,7 +251,10 @@ fn a_stamped_fmu_names_its_own_components_not_the_baselines() {
     assert_eq!(lead[5].parse::<f64>().unwrap(), design);
     // the source is the stamped XML's comment: the chosen screw, whatever its lead
     let screw = want[3];
-    assert!(lead[7].starts_with(&format!("THK {screw}: lead")), "{lead:?}");
+    assert!(
+        lead[7].starts_with(&format!("THK {screw}: lead")),
+        "{lead:?}"
+    );
     let checks = table(&html, "checks");
     assert_eq!(
         checks.len(),
