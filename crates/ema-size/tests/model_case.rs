@@ -15,12 +15,7 @@ fn case(p: &Parameters, step: f64) -> Run {
 #[test]
 fn baseline_meets_the_case_study_requirements() {
     let run = case(&Parameters::default(), 1e-3);
-    let f = step_figures(
-        &run.time,
-        &run.series(|o| o.theta),
-        &run.series(|o| o.theta_dot),
-        TARGET,
-    );
+    let f = step_figures(&run, 0.0, TARGET).unwrap();
     assert!(f.settling_time <= 0.85, "settling {} s", f.settling_time);
     assert!(f.overshoot < 0.10, "overshoot {}", f.overshoot);
     assert!(

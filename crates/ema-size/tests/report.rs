@@ -112,9 +112,7 @@ fn check(name: &str, value: f64, limit: f64, unit: &str, relation: &str) -> Chec
 
 fn design(gear_type: GearType, gear_mass: f64, params: Parameters, case: &Requirements) -> Design {
     let run = synthetic_run(case.step_command);
-    let theta = run.series(|o| o.theta);
-    let rate = run.series(|o| o.theta_dot);
-    let f = step_figures(&run.time, &theta, &rate, case.step_command);
+    let f = step_figures(&run, 0.0, case.step_command).unwrap();
     let peak = |s: Vec<f64>| s.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let peak_torque = peak(run.series(|o| o.motor_torque));
     let peak_force = peak(run.series(|o| o.screw_force));

@@ -30,9 +30,8 @@ pub fn verify(
         ..Inputs::default()
     };
     let run = simulate(params, |_| inputs.clone(), req.stop_time, STEP).map_err(SimulationError)?;
-    let theta = run.series(|o| o.theta);
-    let rate = run.series(|o| o.theta_dot);
-    let f = step_figures(&run.time, &theta, &rate, req.step_command);
+    let f = step_figures(&run, run.outputs[0].theta, req.step_command)
+        .map_err(|e| SimulationError(format!("the case's step response: {e}")))?;
     let kt = params.motor_stall_torque / params.motor_stall_current;
     let electrical_limit = req.supply_voltage / kt;
     let peak_motor_torque = peak(&run, |o| o.motor_torque);

@@ -4,7 +4,7 @@
 
 use super::scenario::Scenario;
 use super::target::Target;
-use crate::analysis::{Run, step_figures};
+use crate::analysis::{Run, StepFigures, step_figures};
 use crate::sizing::outcome::{Relation, Unmet, judge};
 use ema::model::variables::{Outputs, VARIABLES};
 
@@ -94,8 +94,16 @@ pub fn summarise(target: &Target, scenario: &Scenario, run: &Run) -> Summary {
     let mut rows = Vec::new();
     let theta = run.series(|o| o.theta);
     let rate = run.series(|o| o.theta_dot);
-    if let Some(step) = scenario.command.step_value().filter(|s| *s != 0.0) {
-        let f = step_figures(&run.time, &theta, &rate, step);
+    if let Some(step) = scenario.command.step_value().filter(|s| *s != theta[0]) {
+        // a response that does not move has no figures: they are NaN, which fails every limit
+        let f = step_figures(run, theta[0], step).unwrap_or(StepFigures {
+            final_value: f64::NAN,
+            settling_time: f64::NAN,
+            overshoot: f64::NAN,
+            steady_state_error: f64::NAN,
+            max_rate: f64::NAN,
+            avg_rate: f64::NAN,
+        });
         rows.push(row(
             "response",
             "settling time (2 %)",
