@@ -408,37 +408,53 @@
     <ScalarVariable name="attachment_damping" valueReference="1052" causality="parameter" variability="fixed" description="Rod/horn attachment damping">
       <Real unit="N.s/m" min="0" max="100000000.0" start="36500"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning from the parameters for the rudder case (0 to 30 deg, 3050 N.m, 38 deg/s target rate, 270 V) -->
-    <ScalarVariable name="ctrl_position_gain" valueReference="1053" causality="parameter" variability="fixed" description="Position loop gain: motor speed demand per rod position error">
-      <Real unit="rad/(s.m)" min="0" max="1000000000000.0" start="59217.62640653613"/>
+    <!-- Designed by ema::model::tuning from the parameters for the rudder case (0 to 30 deg, 3050 N.m, 38 deg/s target rate, 270 V): the target surface rate -->
+    <ScalarVariable name="ctrl_rate_limit" valueReference="1079" causality="parameter" variability="fixed" description="Surface-rate limit of the command shaping (rate limiter on the rod demand, times the arm b(theta))">
+      <Real unit="rad/s" displayUnit="deg/s" min="1e-06" max="100.0" start="0.6632251157578453"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning -->
+    <!-- Designed by ema::model::tuning: 1/ctrl_command_filter_time (small steps commanded as a critically damped second order) -->
+    <ScalarVariable name="ctrl_command_bandwidth" valueReference="1080" causality="parameter" variability="fixed" description="Bandwidth of the command rate limiter's linear range: rod demand rate per metre of demand error">
+      <Real unit="1/s" min="1e-03" max="1000000.0" start="293.57622145232006"/>
+    </ScalarVariable>
+    <!-- Designed by ema::model::tuning: the target rate over the surface acceleration that 0.8 x the torque limit gives against the design load -->
+    <ScalarVariable name="ctrl_command_filter_time" valueReference="1081" causality="parameter" variability="fixed" description="Time constant of the first-order filter after the command rate limiter (command shaping, outside the position loop)">
+      <Real unit="s" min="1e-05" max="10" start="0.02725016338320604"/>
+    </ScalarVariable>
+    <!-- Designed by ema::model::tuning: crossover for a 70 deg phase margin of the linearised position loop, at most a quarter of the surface/attachment mode -->
+    <ScalarVariable name="ctrl_position_gain" valueReference="1053" causality="parameter" variability="fixed" description="Position loop gain: motor speed demand per rod position error (added to the speed feed-forward of the shaped command)">
+      <Real unit="rad/(s.m)" min="0" max="1000000000000.0" start="68441.26512082903"/>
+    </ScalarVariable>
+    <!-- Designed by ema::model::tuning: 1.04 x the motor speed of the target rate, at most 95 % of the electrically limited speed -->
     <ScalarVariable name="ctrl_speed_limit" valueReference="1054" causality="parameter" variability="fixed" description="Saturation of the motor speed demand at theta = 0 (scaled by b(theta)/b(0) over the stroke)">
-      <Real unit="rad/s" min="0" max="100000.0" start="202.43499057592595"/>
+      <Real unit="rad/s" min="0" max="100000.0" start="191.2729331918718"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning -->
-    <ScalarVariable name="ctrl_speed_gain" valueReference="1055" causality="parameter" variability="fixed" description="Speed loop gain: torque demand per motor speed error">
-      <Real unit="N.m.s/rad" min="0" max="1000000.0" start="1.0519421876891588"/>
+    <!-- Designed by ema::model::tuning: J_eq x crossover (current-loop crossover / 10) -->
+    <ScalarVariable name="ctrl_speed_gain" valueReference="1055" causality="parameter" variability="fixed" description="Speed PI proportional gain: torque demand per motor speed error">
+      <Real unit="N.m.s/rad" min="0" max="1000000.0" start="0.41364688723266213"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning (0.995 x motor peak torque) -->
+    <!-- Designed by ema::model::tuning: PI zero at a fifth of the speed crossover -->
+    <ScalarVariable name="ctrl_speed_ki" valueReference="1082" causality="parameter" variability="fixed" description="Speed PI integral gain: torque demand rate per motor speed error">
+      <Real unit="N.m/rad" min="0" max="100000000.0" start="20.439840967095442"/>
+    </ScalarVariable>
+    <!-- Designed by ema::model::tuning: the speed-loop crossover -->
+    <ScalarVariable name="ctrl_speed_antiwindup_gain" valueReference="1083" causality="parameter" variability="fixed" description="Back-calculation gain of the speed-loop anti-windup">
+      <Real unit="1/s" min="0" max="10000000.0" start="247.06871486257236"/>
+    </ScalarVariable>
+    <!-- Designed by ema::model::tuning (0.995 x motor peak torque; the drive holds the torque with K_T(temperature) and the current at peak torque / K_T,20) -->
     <ScalarVariable name="ctrl_torque_limit" valueReference="1056" causality="parameter" variability="fixed" description="Saturation of the torque demand">
       <Real unit="N.m" min="0" max="100000.0" start="26.566499999999998"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning -->
-    <ScalarVariable name="ctrl_current_kp" valueReference="1057" causality="parameter" variability="fixed" description="Current PI proportional gain: voltage demand per ampere of current error (duty = voltage demand / U_S)">
+    <!-- Designed by ema::model::tuning: L x current-loop crossover (min(2 pi 1 kHz, 2 pi f_sw/20)) -->
+    <ScalarVariable name="ctrl_current_kp" valueReference="1057" causality="parameter" variability="fixed" description="Current PI proportional gain: voltage demand per ampere of current error (duty = voltage demand / U_S; plus the back-EMF feed-forward)">
       <Real unit="Ohm" min="0" max="1000.0" start="34.68318289563131"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning -->
+    <!-- Designed by ema::model::tuning: (R_20 + R_cd) x current-loop crossover -->
     <ScalarVariable name="ctrl_current_ki" valueReference="1058" causality="parameter" variability="fixed" description="Current PI integral gain: voltage demand rate per ampere of current error">
       <Real unit="Ohm/s" min="0" max="10000000.0" start="4030.6633745557046"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning -->
+    <!-- Designed by ema::model::tuning: the current-loop crossover -->
     <ScalarVariable name="ctrl_antiwindup_gain" valueReference="1059" causality="parameter" variability="fixed" description="Back-calculation gain of the current-loop anti-windup">
       <Real unit="1/s" min="0" max="10000000.0" start="6283.185307179586"/>
-    </ScalarVariable>
-    <!-- Designed by ema::model::tuning -->
-    <ScalarVariable name="ctrl_speed_filter_time" valueReference="1060" causality="parameter" variability="fixed" description="Time constant of the first-order filter on the speed demand (command shaping)">
-      <Real unit="s" min="1e-05" max="10" start="0.05163977797676493"/>
     </ScalarVariable>
     <!-- Numerical choice: 5 steps per ms; h*omega = 2.63 on the stiffest mode (nut on screw and attachment, about 1.3e4 rad/s), inside RK4's stability limit 2.83; where that mode rings, the solver's energy-balance refinement integrates it with h/8 to h/512 -->
     <ScalarVariable name="solver_step" valueReference="1061" causality="parameter" variability="fixed" description="Maximum internal integration step (fixed-step RK4, aligned to communication points)">

@@ -10,8 +10,10 @@
 //!      ─► nut/rod M ─► attachment k, c ─► RLC arm b(θ) ─► surface I_s (+ stops) ◄─ hinge moment H
 //! ```
 //!
-//! State vector (10 physical states, the filtered speed demand, then energy integrals):
-//! `i, z, θ_m, ω_m, θ_g, ω_g, x_n, v_n, θ_s, ω_s, w_f, E_S, W, E_loss[14]`. Compliance deflections
+//! State vector (the physical states, the controller's, then energy integrals):
+//! `i, z, θ_m, ω_m, θ_g, ω_g, x_n, v_n, θ_s, ω_s, r1, r2, r, q, E_S, W, E_loss[14]` (z, r1, r2,
+//! r, q: current integrator, rate-limited, once filtered and shaped rod demand, speed
+//! integrator). Compliance deflections
 //! are derived from the positions. The energy integrals are integrated with the same scheme
 //! as the physics, so `energy_residual` measures the integration error of the bond graph.
 //!
@@ -20,7 +22,7 @@
 //! motor shaft: brake and gear mesh friction; the screw shaft: screw friction with its
 //! pre-load drag, rod seal and no-back), and the total is shared among them for their losses.
 
-use super::controller::Controller;
+use super::controller::{Controller, Limits, Measured, States};
 use super::elements::brake::BrakeCoil;
 use super::elements::contact::Contact;
 use super::elements::friction::{Grease, Levels, StribeckFriction, preload_drag_torque, viscous};
@@ -68,10 +70,17 @@ pub mod ix {
     pub const ROD_VELOCITY: usize = 7;
     pub const SURFACE_ANGLE: usize = 8;
     pub const SURFACE_RATE: usize = 9;
-    pub const SPEED_DEMAND: usize = 10;
-    pub const ENERGY_SUPPLIED: usize = 11;
-    pub const WORK_LOAD: usize = 12;
-    pub const LOSSES: usize = 13;
+    /// Rate-limited rod demand r1 of the command shaping (m).
+    pub const LIMITED_DEMAND: usize = 10;
+    /// r1 after the first stage of the command filter (m).
+    pub const FILTERED_DEMAND: usize = 11;
+    /// Shaped rod demand r (m): r1 after both stages of the command filter.
+    pub const SHAPED_DEMAND: usize = 12;
+    /// Speed PI integrator (N·m).
+    pub const SPEED_INTEGRATOR: usize = 13;
+    pub const ENERGY_SUPPLIED: usize = 14;
+    pub const WORK_LOAD: usize = 15;
+    pub const LOSSES: usize = 16;
 }
 
 /// Length of the state vector.
@@ -283,16 +292,20 @@ impl Actuator {
             attachment_stiffness: p.attachment_stiffness,
             attachment_damping: p.attachment_damping,
             controller: Controller {
+                rate_limit: p.ctrl_rate_limit,
+                command_bandwidth: p.ctrl_command_bandwidth,
+                inv_command_filter_time: 1.0 / p.ctrl_command_filter_time,
+                feedforward_ratio: (gear_radius / pinion_radius) / screw_ratio,
                 position_gain: p.ctrl_position_gain,
                 speed_limit: p.ctrl_speed_limit,
                 speed_gain: p.ctrl_speed_gain,
+                speed_ki: p.ctrl_speed_ki,
+                speed_antiwindup_gain: p.ctrl_speed_antiwindup_gain,
                 torque_limit: p.ctrl_torque_limit,
-                inv_torque_constant: 1.0 / torque_constant,
+                torque_constant,
                 current_kp: p.ctrl_current_kp,
                 current_ki: p.ctrl_current_ki,
                 antiwindup_gain: p.ctrl_antiwindup_gain,
-                speed_filter_time: p.ctrl_speed_filter_time,
-                inv_speed_filter_time: 1.0 / p.ctrl_speed_filter_time,
             },
             grease: Grease::new(p.grease_viscosity_40, p.grease_viscosity_100)?,
             friction_ref_temperature: p.friction_ref_temperature,
@@ -309,6 +322,7 @@ impl Actuator {
     /// Quantities that stay constant over a communication step (inputs are held), with the
     /// brake `brake_engaged` (the armature's state, which follows the coil with its delays).
     pub fn drive(&self, u: &Inputs, brake_engaged: bool) -> Drive {
+        let torque_constant = self.motor.torque_constant_at(u.temperature);
         let bridge = if u.drive_enable {
             Bridge::Switching
         } else if u.damping_mode {
@@ -336,7 +350,8 @@ impl Actuator {
             },
             brake_engaged,
             winding_resistance: self.motor.resistance(u.temperature),
-            torque_constant: self.motor.torque_constant_at(u.temperature),
+            torque_constant,
+            limits: self.controller.limits(torque_constant),
             friction_factor: self
                 .grease
                 .drag_factor(u.temperature, self.friction_ref_temperature),
@@ -388,16 +403,25 @@ impl Actuator {
         // attachment deflection, below 1e-6 relative)
         let switching = d.bridge == Bridge::Switching;
         let cmd = self.controller.command(
-            d.rod_demand,
-            x_n,
-            arm * self.inv_arm_at_zero,
-            x[SPEED_DEMAND],
-            omega_m,
-            i,
-            x[INTEGRATOR],
-            d.supply_voltage,
-            d.inv_supply_voltage,
-            switching,
+            &States {
+                current_integrator: x[INTEGRATOR],
+                limited_demand: x[LIMITED_DEMAND],
+                filtered_demand: x[FILTERED_DEMAND],
+                shaped_demand: x[SHAPED_DEMAND],
+                speed_integrator: x[SPEED_INTEGRATOR],
+            },
+            &Measured {
+                rod_demand: d.rod_demand,
+                rod_position: x_n,
+                arm,
+                arm_ratio: arm * self.inv_arm_at_zero,
+                motor_speed: omega_m,
+                current: i,
+                supply_voltage: d.supply_voltage,
+                inv_supply_voltage: d.inv_supply_voltage,
+                limits: d.limits,
+                enabled: switching,
+            },
         );
         let series_resistance = d.winding_resistance + self.pde.conduction_resistance;
         let kt = d.torque_constant;
@@ -509,7 +533,7 @@ impl Actuator {
         losses[Loss::Stop as usize] = stop.loss;
 
         dx[CURRENT] = di;
-        dx[INTEGRATOR] = cmd.integrator_rate;
+        dx[INTEGRATOR] = cmd.rates.current_integrator;
         dx[MOTOR_ANGLE] = omega_m;
         dx[MOTOR_SPEED] = d_omega_m;
         dx[SCREW_ANGLE] = omega_g;
@@ -518,7 +542,10 @@ impl Actuator {
         dx[ROD_VELOCITY] = d_v_n;
         dx[SURFACE_ANGLE] = omega_s;
         dx[SURFACE_RATE] = d_omega_s;
-        dx[SPEED_DEMAND] = cmd.speed_demand_rate;
+        dx[LIMITED_DEMAND] = cmd.rates.limited_demand;
+        dx[FILTERED_DEMAND] = cmd.rates.filtered_demand;
+        dx[SHAPED_DEMAND] = cmd.rates.shaped_demand;
+        dx[SPEED_INTEGRATOR] = cmd.rates.speed_integrator;
         dx[ENERGY_SUPPLIED] = bus.supply_power;
         dx[WORK_LOAD] = d.hinge_moment * omega_s;
 
@@ -535,6 +562,7 @@ impl Actuator {
             duty,
             supply_current: bus.supply_current,
             supply_power: bus.supply_power,
+            saturated: switching && cmd.saturated,
         }
     }
 
@@ -584,6 +612,8 @@ pub struct Drive {
     pub winding_resistance: f64,
     /// K_T(Θ) of the magnets (N·m/A).
     pub torque_constant: f64,
+    /// The controller's torque constant and torque limit at Θ (its motor sensor).
+    pub limits: Limits,
     /// (ν(Θ)/ν(Θ_ref))^(2/3) of the grease, applied to viscous and seal friction.
     pub friction_factor: f64,
 }
@@ -605,4 +635,6 @@ pub struct Flows {
     pub duty: f64,
     pub supply_current: f64,
     pub supply_power: f64,
+    /// A controller limit is active (speed demand, torque demand or bridge voltage).
+    pub saturated: bool,
 }

@@ -1,35 +1,120 @@
-//! Cascade controller (ema-brief §2): rod position error × K_p → motor speed demand
-//! (saturated); speed error × K_v → torque demand (saturated); current demand T/K_T; current
-//! PI with back-calculation anti-windup → voltage demand, normalised by the measured bus
-//! voltage into the duty ratio α ∈ [−1, 1].
+//! Cascade servo (ema-brief §2), designed by [`super::tuning`]:
+//!
+//! ```text
+//!  x_ref ─► rate limiter ─► r1 ─► 1/(τ_f s+1)² ─► r, ṙ         (command shaping, outside the loop)
+//!  ω_d = sat(N·ṙ + K_p·(r − x), ω_max·b(θ)/b(0))                 (position: P + speed feed-forward)
+//!  T_d = sat(K_v·(ω_d − ω) + q, T_max(Θ)),  q̇ = K_i,v·(ω_d − ω) + k_aw,v·(T_d − T_u)
+//!                                                                 (speed: PI, back-calculation)
+//!  i_d = T_d/K_T(Θ);  v = K_p,i·(i_d − i) + z + K_T(Θ)·ω,  ż = K_i,i·(i_d − i) + k_aw·(v_a − v)
+//!                                                                 (current: PI + back-EMF feed-forward)
+//!  α = sat(v, U_S)/U_S
+//! ```
+//!
+//! - **Command shaping** is outside the position loop: the rod demand x_ref = L(θ_ref) − L0
+//!   goes through a rate limiter (ṙ1 = sat(k_r·(x_ref − r1), Ω_max·b(θ)), a uniform surface
+//!   rate limit Ω_max over the stroke; linear below it, first order of bandwidth k_r) and a
+//!   critically damped second-order filter (two first-order stages τ_f): the shaped command's
+//!   acceleration starts from zero and ends at zero (no jerk impulse to ring the surface on its
+//!   attachment); the loop follows the shaped command r and its rate ṙ (speed
+//!   feed-forward N·ṙ, N motor radians per rod metre), so a small step is not shaped by the
+//!   loop's own dynamics and a large one by the rate limit, not by saturating the loops.
+//! - **Speed loop** with integral action: the load and friction torque are held by the
+//!   integrator, so the slew rate and the static position do not depend on the load or the
+//!   temperature; the back-calculation keeps the integrator from winding up while the torque
+//!   demand is saturated.
+//! - **Torque limit**: the drive converts the torque demand into current with the torque
+//!   constant at the winding temperature its motor sensor measures, K_T(Θ) (the same magnet
+//!   law as the motor element), and limits the current to T_max/max(K_T(Θ), K_T,20): the
+//!   torque never exceeds T_max (cold magnets give more torque per ampere) and the current
+//!   never exceeds the data-sheet peak current T_max/K_T,20 (hot magnets: the limit of
+//!   demagnetisation). The back-EMF feed-forward K_T(Θ)·ω leaves the current PI only the
+//!   resistive drop and the transients, so the current does not overshoot its demand when
+//!   the speed changes fast (reversals).
 
 use super::elements::saturate;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
-    /// Motor speed demand per rod position error, (rad/s)/m.
+    /// Surface-rate limit of the command shaping Ω_max (rad/s).
+    pub rate_limit: f64,
+    /// Bandwidth of the rate limiter's linear range k_r (1/s).
+    pub command_bandwidth: f64,
+    /// 1/τ_f of each stage of the command filter (1/s).
+    pub inv_command_filter_time: f64,
+    /// Motor radians per rod metre N = N_g/(l/2π): the speed feed-forward N·ṙ.
+    pub feedforward_ratio: f64,
+    /// Motor speed demand per rod position error K_p, (rad/s)/m.
     pub position_gain: f64,
     /// Limit of the speed demand at θ = 0 (rad/s); over the stroke it is scaled by
-    /// b(θ)/b(0) so the limit holds the surface rate, not the rod speed, uniform.
+    /// b(θ)/b(0).
     pub speed_limit: f64,
-    /// Torque demand per motor speed error, N·m·s/rad.
+    /// Speed PI proportional gain K_v (N·m·s/rad).
     pub speed_gain: f64,
-    /// Limit of the torque demand (N·m).
+    /// Speed PI integral gain K_i,v (N·m/rad).
+    pub speed_ki: f64,
+    /// Back-calculation gain of the speed integrator k_aw,v (1/s).
+    pub speed_antiwindup_gain: f64,
+    /// Limit of the torque demand T_max (N·m).
     pub torque_limit: f64,
-    /// 1/K_T (A/(N·m)): turns the torque demand into a current demand.
-    pub inv_torque_constant: f64,
+    /// Nominal torque constant K_T,20 (N·m/A): with T_max it sets the peak current.
+    pub torque_constant: f64,
     /// Current PI proportional gain (V/A).
     pub current_kp: f64,
     /// Current PI integral gain (V/(A·s)).
     pub current_ki: f64,
-    /// Back-calculation gain (1/s).
+    /// Back-calculation gain of the current integrator (1/s).
     pub antiwindup_gain: f64,
-    /// Time constant of the first-order filter on the speed demand (s): command shaping
-    /// that keeps the acceleration jerk from ringing the surface on its attachment.
-    pub speed_filter_time: f64,
-    /// 1/τ of the speed-demand filter (1/s).
-    pub inv_speed_filter_time: f64,
+}
+
+/// The controller's states (slices of the actuator's state vector).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct States {
+    /// Current PI integrator z (V).
+    pub current_integrator: f64,
+    /// Rate-limited rod demand r1 (m).
+    pub limited_demand: f64,
+    /// r1 after the first stage of the command filter (m).
+    pub filtered_demand: f64,
+    /// Shaped rod demand r, r1 after both stages of the command filter (m).
+    pub shaped_demand: f64,
+    /// Speed PI integrator q (N·m).
+    pub speed_integrator: f64,
+}
+
+/// What the drive measures and is set to, at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Measured {
+    /// Rod position demand L(θ_ref) − L0 (m).
+    pub rod_demand: f64,
+    /// Rod position (position sensor, m).
+    pub rod_position: f64,
+    /// Arm b(θ̂) at the surface angle inferred from the rod (m).
+    pub arm: f64,
+    /// b(θ̂)/b(0).
+    pub arm_ratio: f64,
+    /// Motor speed (rad/s).
+    pub motor_speed: f64,
+    /// Winding current (A).
+    pub current: f64,
+    /// Bus voltage U_S (V) and its reciprocal (0 when U_S is 0).
+    pub supply_voltage: f64,
+    pub inv_supply_voltage: f64,
+    /// The drive's limits at the measured winding temperature ([`Controller::limits`]).
+    pub limits: Limits,
+    /// The power stage switches (drive enabled).
+    pub enabled: bool,
+}
+
+/// Torque constant and torque limit the drive uses at the measured temperature.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Limits {
+    /// K_T(Θ) (N·m/A).
+    pub torque_constant: f64,
+    /// 1/K_T(Θ) (A/(N·m)).
+    pub inv_torque_constant: f64,
+    /// T_max·K_T(Θ)/max(K_T(Θ), K_T,20) (N·m): T_max, or less where the peak current binds.
+    pub torque_limit: f64,
 }
 
 /// Controller outputs at one instant.
@@ -37,58 +122,85 @@ pub struct Controller {
 pub struct Command {
     /// Duty ratio α ∈ [−1, 1].
     pub duty: f64,
-    /// Rate of the PI integrator state (V/s).
-    pub integrator_rate: f64,
-    /// Rate of the filtered speed demand (rad/s²).
-    pub speed_demand_rate: f64,
+    /// Rates of the states (V/s, m/s, m/s, m/s, N·m/s).
+    pub rates: States,
+    /// A limit is active: command rate, speed demand, torque demand or bridge voltage
+    /// saturated (the response is not small-signal).
+    pub saturated: bool,
 }
 
 impl Controller {
-    /// Command for rod position demand `x_ref` and measurement `x` (m), filtered speed demand
-    /// `w_f` (rad/s), motor speed `omega` (rad/s), winding current `i` (A), PI integrator `z`
-    /// (V), bus voltage `u_s` (V) and its reciprocal `inv_u_s` (0 when `u_s` is 0).
-    /// `arm_ratio` = b(θ̂)/b(0) schedules the speed limit. A disabled drive applies α = 0 and
-    /// bleeds the integrator.
-    #[allow(clippy::too_many_arguments)]
+    /// The torque constant and the torque limit at the winding temperature whose torque
+    /// constant is `kt` (the drive's motor sensor, the magnet law of the motor).
+    pub fn limits(&self, kt: f64) -> Limits {
+        Limits {
+            torque_constant: kt,
+            inv_torque_constant: 1.0 / kt,
+            torque_limit: self.torque_limit * kt / kt.max(self.torque_constant),
+        }
+    }
+
+    /// The command for the states `s` and the measurements `m`. A disabled drive applies
+    /// α = 0, bleeds both integrators and lets the shaped command follow the rod (so it
+    /// resumes from where the surface is when the drive comes back).
     #[inline(always)]
-    pub fn command(
-        &self,
-        x_ref: f64,
-        x: f64,
-        arm_ratio: f64,
-        w_f: f64,
-        omega: f64,
-        i: f64,
-        z: f64,
-        u_s: f64,
-        inv_u_s: f64,
-        enabled: bool,
-    ) -> Command {
-        let limit = self.speed_limit * arm_ratio;
-        let speed_demand = saturate(self.position_gain * (x_ref - x), limit);
-        let speed_demand_rate = (speed_demand - w_f) * self.inv_speed_filter_time;
-        if !enabled {
+    pub fn command(&self, s: &States, m: &Measured) -> Command {
+        let k_r = self.command_bandwidth;
+        if !m.enabled {
             return Command {
                 duty: 0.0,
-                integrator_rate: -self.antiwindup_gain * z,
-                speed_demand_rate,
+                rates: States {
+                    current_integrator: -self.antiwindup_gain * s.current_integrator,
+                    limited_demand: k_r * (m.rod_position - s.limited_demand),
+                    filtered_demand: k_r * (m.rod_position - s.filtered_demand),
+                    shaped_demand: k_r * (m.rod_position - s.shaped_demand),
+                    speed_integrator: -self.speed_antiwindup_gain * s.speed_integrator,
+                },
+                saturated: false,
             };
         }
-        let torque_demand = saturate(self.speed_gain * (w_f - omega), self.torque_limit);
-        let error = torque_demand * self.inv_torque_constant - i;
-        let v_demand = self.current_kp * error + z;
+        // command shaping
+        let rod_rate_limit = self.rate_limit * m.arm;
+        let limited_unlimited = k_r * (m.rod_demand - s.limited_demand);
+        let limited_rate = saturate(limited_unlimited, rod_rate_limit);
+        let filtered_rate = (s.limited_demand - s.filtered_demand) * self.inv_command_filter_time;
+        let shaped_rate = (s.filtered_demand - s.shaped_demand) * self.inv_command_filter_time;
+        // position loop with speed feed-forward
+        let speed_max = self.speed_limit * m.arm_ratio;
+        let speed_unlimited = self.feedforward_ratio * shaped_rate
+            + self.position_gain * (s.shaped_demand - m.rod_position);
+        let speed_demand = saturate(speed_unlimited, speed_max);
+        // speed PI with back-calculation
+        let speed_error = speed_demand - m.motor_speed;
+        let torque_unlimited = self.speed_gain * speed_error + s.speed_integrator;
+        let torque_demand = saturate(torque_unlimited, m.limits.torque_limit);
+        // current PI with back-EMF feed-forward
+        let error = torque_demand * m.limits.inv_torque_constant - m.current;
+        let v_demand = self.current_kp * error
+            + s.current_integrator
+            + m.limits.torque_constant * m.motor_speed;
         // the bridge can apply at most ±U_S; with no bus voltage the duty saturates
-        let v_applied = saturate(v_demand, u_s);
-        let duty = if u_s > 0.0 {
-            v_applied * inv_u_s
+        let v_applied = saturate(v_demand, m.supply_voltage);
+        let duty = if m.supply_voltage > 0.0 {
+            v_applied * m.inv_supply_voltage
         } else {
             v_demand.signum()
         };
         Command {
             duty,
-            integrator_rate: self.current_ki * error
-                + self.antiwindup_gain * (v_applied - v_demand),
-            speed_demand_rate,
+            rates: States {
+                current_integrator: self.current_ki * error
+                    + self.antiwindup_gain * (v_applied - v_demand),
+                limited_demand: limited_rate,
+                filtered_demand: filtered_rate,
+                shaped_demand: shaped_rate,
+                speed_integrator: self.speed_ki * speed_error
+                    + self.speed_antiwindup_gain * (torque_demand - torque_unlimited),
+            },
+            saturated: limited_unlimited.abs() >= rod_rate_limit
+                || speed_unlimited.abs() >= speed_max
+                || torque_unlimited.abs() >= m.limits.torque_limit
+                || v_demand.abs() >= m.supply_voltage,
         }
     }
 }
@@ -98,62 +210,134 @@ mod tests {
     use super::*;
 
     const C: Controller = Controller {
-        position_gain: 5e4,
-        speed_limit: 170.0,
-        speed_gain: 0.8,
-        torque_limit: 26.7,
-        inv_torque_constant: 1.0 / 0.8,
+        rate_limit: 0.66,
+        command_bandwidth: 50.0,
+        inv_command_filter_time: 50.0,
+        feedforward_ratio: 1885.0,
+        position_gain: 1e5,
+        speed_limit: 200.0,
+        speed_gain: 1.0,
+        speed_ki: 100.0,
+        speed_antiwindup_gain: 600.0,
+        torque_limit: 26.0,
+        torque_constant: 0.8,
         current_kp: 35.0,
         current_ki: 4000.0,
         antiwindup_gain: 6000.0,
-        speed_filter_time: 0.01,
-        inv_speed_filter_time: 100.0,
     };
 
-    #[test]
-    fn saturations_bound_the_demands() {
-        // huge position error: speed demand saturated, torque saturated, duty saturated
-        let c = C.command(
-            1.0,
-            0.0,
-            1.0,
-            170.0,
-            0.0,
-            0.0,
-            0.0,
-            270.0,
-            1.0 / 270.0,
-            true,
-        );
-        assert_eq!(c.duty, 1.0);
-        // the integrator is pulled back while saturated (anti-windup), not wound up further
-        let c = C.command(
-            1.0,
-            0.0,
-            1.0,
-            170.0,
-            0.0,
-            0.0,
-            200.0,
-            270.0,
-            1.0 / 270.0,
-            true,
-        );
-        assert!(c.integrator_rate < 0.0);
+    fn measured(kt: f64) -> Measured {
+        Measured {
+            rod_demand: 0.0,
+            rod_position: 0.0,
+            arm: 0.15,
+            arm_ratio: 1.0,
+            motor_speed: 0.0,
+            current: 0.0,
+            supply_voltage: 270.0,
+            inv_supply_voltage: 1.0 / 270.0,
+            limits: C.limits(kt),
+            enabled: true,
+        }
     }
 
     #[test]
-    fn duty_is_voltage_demand_over_bus_voltage_in_the_linear_range() {
-        let c = C.command(0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 10.0, 270.0, 1.0 / 270.0, true);
-        // current demand 0, error −1 A → v = −35 + 10 = −25 V
-        assert!((c.duty + 25.0 / 270.0).abs() < 1e-12);
-        assert!((c.integrator_rate + 4000.0).abs() < 1e-9);
+    fn the_command_is_rate_limited_and_filtered_outside_the_loop() {
+        let m = Measured {
+            rod_demand: 0.1,
+            ..measured(0.8)
+        };
+        let c = C.command(&States::default(), &m);
+        // a large step: the rate limiter runs at the surface-rate limit times the arm
+        assert!((c.rates.limited_demand - 0.66 * 0.15).abs() < 1e-15);
+        // the filter has not moved yet: no speed feed-forward, no position error
+        assert_eq!(c.rates.shaped_demand, 0.0);
+        assert_eq!(c.rates.speed_integrator, 0.0);
+        // a small one is linear: k_r times the error
+        let c = C.command(
+            &States::default(),
+            &Measured {
+                rod_demand: 1e-4,
+                ..measured(0.8)
+            },
+        );
+        assert!((c.rates.limited_demand - 50.0 * 1e-4).abs() < 1e-15);
     }
 
     #[test]
-    fn disabled_drive_applies_no_voltage() {
-        let c = C.command(1.0, 0.0, 1.0, 0.0, 0.0, 5.0, 3.0, 270.0, 1.0 / 270.0, false);
+    fn the_speed_integrator_holds_a_load_and_stops_winding_when_saturated() {
+        // at rest on target with the integrator holding 5 N·m: no integrator motion
+        let s = States {
+            speed_integrator: 5.0,
+            ..States::default()
+        };
+        let c = C.command(&s, &measured(0.8));
+        assert_eq!(c.rates.speed_integrator, 0.0);
+        assert!(!c.saturated);
+        // a huge speed error saturates the torque: the integrator is pulled back to the limit
+        let s = States {
+            speed_integrator: 40.0,
+            shaped_demand: 0.01,
+            ..States::default()
+        };
+        let c = C.command(&s, &measured(0.8));
+        assert!(c.saturated);
+        assert!(c.rates.speed_integrator < 0.0);
+    }
+
+    #[test]
+    fn the_torque_limit_holds_cold_and_the_peak_current_hot() {
+        // cold magnets (K_T 9 % up): the torque limit holds, the current is below peak
+        let cold = C.limits(0.872);
+        assert!((cold.torque_limit - 26.0).abs() < 1e-12);
+        // hot (K_T 6 % down): the current limit T_max/K_T,20 holds, the torque is below T_max
+        let hot = C.limits(0.752);
+        assert!((hot.torque_limit * hot.inv_torque_constant - 26.0 / 0.8).abs() < 1e-12);
+        // a saturated demand asks exactly the limit's current: 1 A short of it, the PI asks
+        // K_p,i·1 A (integrator 0, motor at rest)
+        let s = States {
+            speed_integrator: 100.0,
+            ..States::default()
+        };
+        let m = Measured {
+            current: 26.0 / 0.872 - 1.0,
+            ..measured(0.872)
+        };
+        let c = C.command(&s, &m);
+        assert!((c.duty - 35.0 / 270.0).abs() < 1e-12, "{}", c.duty);
+        assert!(c.saturated);
+    }
+
+    #[test]
+    fn the_back_emf_is_fed_forward() {
+        // speed error −10 rad/s → torque −10 N·m → current demand −12.5 A, met: the voltage
+        // is the integrator (0) plus the back-EMF K_T·ω alone
+        let m = Measured {
+            motor_speed: 10.0,
+            current: -12.5,
+            ..measured(0.8)
+        };
+        let c = C.command(&States::default(), &m);
+        assert!((c.duty - 0.8 * 10.0 / 270.0).abs() < 1e-15);
+        assert!(c.rates.current_integrator.abs() < 1e-9);
+    }
+
+    #[test]
+    fn disabled_drive_applies_no_voltage_and_the_command_follows_the_rod() {
+        let s = States {
+            current_integrator: 3.0,
+            speed_integrator: 2.0,
+            ..States::default()
+        };
+        let m = Measured {
+            rod_demand: 0.1,
+            rod_position: 0.01,
+            enabled: false,
+            ..measured(0.8)
+        };
+        let c = C.command(&s, &m);
         assert_eq!(c.duty, 0.0);
-        assert!(c.integrator_rate < 0.0);
+        assert!(c.rates.current_integrator < 0.0 && c.rates.speed_integrator < 0.0);
+        assert!((c.rates.shaped_demand - 50.0 * 0.01).abs() < 1e-15);
     }
 }

@@ -91,6 +91,15 @@ impl EmaModel {
         &self.state
     }
 
+    /// A controller limit is active now (speed demand, torque demand or bridge voltage): the
+    /// response is not small-signal. False before initialisation.
+    pub fn controller_saturated(&self) -> bool {
+        match (&self.actuator, &self.drive) {
+            (Some(a), Some(d)) => a.evaluate(&self.state, d).1.saturated,
+            _ => false,
+        }
+    }
+
     fn compute_outputs(x: &State, dx: &State, f: &Flows, stored: f64, stored0: f64) -> Outputs {
         let dissipated = Actuator::dissipated_energy(x);
         let l = |k: usize| dx[ix::LOSSES + k];

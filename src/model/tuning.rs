@@ -1,31 +1,64 @@
-//! Controller design from the actuator's parameters (not hand-tuned constants).
+//! Servo design from the actuator's parameters (not hand-tuned constants): the rules that
+//! set every gain of [`super::controller`], and the linearised loops they are checked on.
 //!
-//! Rules (classical cascade design, each loop a decade-ish slower than the one inside it):
-//! - current loop: PI with pole–zero cancellation of the winding, `K_p = L·ω_c`,
-//!   `K_i = R·ω_c`, closed loop first order at ω_c = min(2π·1 kHz, 2π·f_sw/20);
-//!   back-calculation gain ω_c;
-//! - speed loop: proportional, bandwidth ω_v = ω_c/10 on the inertia of the whole drive
-//!   referred to the motor, `K_v = J_eq·ω_v`;
-//! - position loop: proportional, bandwidth ω_p = ω_v/20 (separation from the speed loop and
-//!   the surface/attachment mode), `K_p = ω_p·N` with N the motor angle per rod metre;
-//! - speed demand limit (at θ = 0; the controller scales it with the arm b(θ)/b(0)): the
-//!   motor speed giving the target surface rate at the smallest arm over the deflection
-//!   range plus the speed-loop droop at the design load torque (a P speed loop runs below its
-//!   demand by T/K_v), referred back to θ = 0, capped at 95 % of the electrically limited
-//!   speed `U_S/K_T` less the resistive drop at that torque;
-//! - torque limit: [`TORQUE_LIMIT_FRACTION`] of the motor peak torque (the current loop
-//!   overshoots a saturated demand a little when the acceleration ends; the rating must hold);
-//! - speed-demand filter: first order with τ = 15/ω_s, ω_s the surface/attachment mode
-//!   (surface inertia on the attachment in series with one nut flank): the slew's start and
-//!   end then excite that lightly damped mode 15× less than a torque-limited step would.
+//! The plant the loops are designed on (rigid drive train, friction and compliance left out):
+//! the winding L, R_20 + R_cd; the inertia of the whole drive referred to the motor
+//! `J_eq = J_m + J_g/N_g² + (M + I_s/b0²)/N²` (N = N_g/(l/2π) motor radians per rod metre,
+//! b0 = b(0)); the rod x = θ_m/N. Rules, and the margin each gives on that plant
+//! ([`Loops`] computes them; the tests check them and the simulated response):
+//! - **current loop**: PI with pole–zero cancellation of the winding, `K_p,i = L·ω_c`,
+//!   `K_i,i = (R_20 + R_cd)·ω_c`, ω_c = min(2π·1 kHz, 2π·f_sw/20); back-EMF feed-forward
+//!   K_T(Θ)·ω; back-calculation gain ω_c. Open loop ω_c/s: phase margin 90°, closed loop
+//!   first order, τ_c = 1/ω_c;
+//! - **speed loop**: PI, crossover ω_v = ω_c/[`SPEED_SEPARATION`] on J_eq, `K_v = J_eq·ω_v`,
+//!   integral zero a [`SPEED_ZERO_RATIO`]th of the crossover, `K_i,v = K_v·ω_v/5`;
+//!   back-calculation gain ω_v. Phase margin 90° − atan(ω_v τ_c) − atan(1/5) ≈ 73°
+//!   ([`SPEED_PHASE_MARGIN`] is the minimum the tests hold it to);
+//! - **position loop**: proportional on the rod position with the speed feed-forward of the
+//!   shaped command; crossover ω_p the largest for which the phase margin of
+//!   `L_p(s) = (K_p/N)·T_v(s)/s` (T_v the closed speed loop) is at least
+//!   [`POSITION_PHASE_MARGIN`] (70°: closed loop without a resonance peak, damping ≈ 0.7 or
+//!   more), but at most a quarter of the surface/attachment mode ω_s (the rod sensor sees
+//!   that lightly damped mode; a quarter keeps the loop's gain there below −12 dB);
+//!   `K_p = N·ω_p`;
+//! - **command shaping** (outside the loop): rate limit Ω_max = the target surface rate;
+//!   filter time τ_f = Ω_max/a_s with a_s the surface acceleration that [`ACCELERATION_SHARE`]
+//!   of the torque limit gives on J_eq against the design load (the shaped command never asks
+//!   more acceleration than the motor has, with a reserve for friction and the loops); the
+//!   rate limiter's linear range has bandwidth k_r = [`COMMAND_BANDWIDTH_RATIO`]/τ_f, so a
+//!   small step is commanded as a critically damped second order (no overshoot);
+//! - **speed-demand limit** (at θ = 0; the controller scales it with b(θ)/b(0)):
+//!   [`SPEED_LIMIT_MARGIN`] × the motor speed of the target rate (room for the position loop to
+//!   correct an error without exceeding the rate requirement), capped at 95 % of the
+//!   electrically limited speed `U_S/K_T` less the resistive drop at the design load torque;
+//! - **torque limit**: [`TORQUE_LIMIT_FRACTION`] of the motor peak torque; the drive holds the
+//!   torque (not the current) at it, with K_T(Θ) from its motor sensor, and the current at
+//!   the data-sheet peak T_peak/K_T,20 where the magnets are hot.
 
 use super::actuator::Actuator;
 use super::variables::Parameters;
+use std::f64::consts::PI;
 
-/// Torque limit / motor peak torque: the current PI overshoots a saturated torque demand by up
-/// to 0.05 % when the acceleration ends (measured on the sized rudder designs, where the peak
-/// was 18.8026 N·m for an 18.8 N·m limit); 0.5 % below the rating keeps the peak within it.
+/// Torque limit / motor peak torque: the reserve for the current loop's transient beyond a
+/// saturated demand (measured on the rudder designs: below 0.1 % with the back-EMF
+/// feed-forward, see the tests).
 pub const TORQUE_LIMIT_FRACTION: f64 = 0.995;
+/// Current-loop crossover / speed-loop crossover.
+pub const SPEED_SEPARATION: f64 = 10.0;
+/// Speed-loop crossover / PI zero.
+pub const SPEED_ZERO_RATIO: f64 = 5.0;
+/// Smallest phase margin of the speed loop the rules give (degrees).
+pub const SPEED_PHASE_MARGIN: f64 = 70.0;
+/// Phase margin the position loop is designed to (degrees).
+pub const POSITION_PHASE_MARGIN: f64 = 70.0;
+/// Largest position crossover as a fraction of the surface/attachment mode.
+pub const POSITION_MODE_FRACTION: f64 = 0.125;
+/// Share of the torque limit the shaped command's acceleration may ask for.
+pub const ACCELERATION_SHARE: f64 = 1.0 / 3.0;
+/// k_r·τ_f: the rate limiter's linear bandwidth against the command filter.
+pub const COMMAND_BANDWIDTH_RATIO: f64 = 8.0;
+/// Speed-demand limit / motor speed of the target surface rate.
+pub const SPEED_LIMIT_MARGIN: f64 = 1.02;
 
 /// What the loops are designed for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,81 +76,514 @@ pub struct Targets {
 /// Controller gains, named as the FMU parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains {
+    pub ctrl_rate_limit: f64,
+    pub ctrl_command_bandwidth: f64,
+    pub ctrl_command_filter_time: f64,
     pub ctrl_position_gain: f64,
     pub ctrl_speed_limit: f64,
     pub ctrl_speed_gain: f64,
+    pub ctrl_speed_ki: f64,
+    pub ctrl_speed_antiwindup_gain: f64,
     pub ctrl_torque_limit: f64,
     pub ctrl_current_kp: f64,
     pub ctrl_current_ki: f64,
     pub ctrl_antiwindup_gain: f64,
-    pub ctrl_speed_filter_time: f64,
 }
 
 impl Gains {
     /// Writes the gains into a parameter set.
     pub fn apply(&self, p: &mut Parameters) {
+        p.ctrl_rate_limit = self.ctrl_rate_limit;
+        p.ctrl_command_bandwidth = self.ctrl_command_bandwidth;
+        p.ctrl_command_filter_time = self.ctrl_command_filter_time;
         p.ctrl_position_gain = self.ctrl_position_gain;
         p.ctrl_speed_limit = self.ctrl_speed_limit;
         p.ctrl_speed_gain = self.ctrl_speed_gain;
+        p.ctrl_speed_ki = self.ctrl_speed_ki;
+        p.ctrl_speed_antiwindup_gain = self.ctrl_speed_antiwindup_gain;
         p.ctrl_torque_limit = self.ctrl_torque_limit;
         p.ctrl_current_kp = self.ctrl_current_kp;
         p.ctrl_current_ki = self.ctrl_current_ki;
         p.ctrl_antiwindup_gain = self.ctrl_antiwindup_gain;
-        p.ctrl_speed_filter_time = self.ctrl_speed_filter_time;
+    }
+}
+
+/// A complex number (the loops' frequency responses).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Complex {
+    pub re: f64,
+    pub im: f64,
+}
+
+impl Complex {
+    pub const ONE: Complex = Complex { re: 1.0, im: 0.0 };
+
+    pub fn new(re: f64, im: f64) -> Self {
+        Complex { re, im }
+    }
+
+    pub fn norm(self) -> f64 {
+        self.re.hypot(self.im)
+    }
+
+    /// Argument in (−π, π].
+    pub fn arg(self) -> f64 {
+        self.im.atan2(self.re)
+    }
+
+    pub fn times(self, o: Complex) -> Complex {
+        Complex::new(
+            self.re * o.re - self.im * o.im,
+            self.re * o.im + self.im * o.re,
+        )
+    }
+
+    fn over(self, o: Complex) -> Complex {
+        let d = o.re * o.re + o.im * o.im;
+        Complex::new(
+            (self.re * o.re + self.im * o.im) / d,
+            (self.im * o.re - self.re * o.im) / d,
+        )
+    }
+
+    fn plus(self, o: Complex) -> Complex {
+        Complex::new(self.re + o.re, self.im + o.im)
+    }
+
+    fn scale(self, k: f64) -> Complex {
+        Complex::new(self.re * k, self.im * k)
+    }
+}
+
+/// The linearised loops of the servo on the rigid plant (see the module doc), from the gains
+/// in a parameter set: what the rules are checked on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Loops {
+    /// J_eq (kg·m²).
+    pub inertia: f64,
+    /// The surface referred to the motor, I_s/(b0·N)² (kg·m²); J_eq less it is the drive side.
+    pub surface_inertia: f64,
+    /// The surface's attachment in series with one nut flank referred to the motor,
+    /// k/N² (N·m/rad), and the attachment damping c/N² (N·m·s/rad).
+    pub mode_stiffness: f64,
+    pub mode_damping: f64,
+    /// N (rad/m).
+    pub motor_per_rod: f64,
+    /// Closed current loop time constant L/K_p,i (s).
+    pub current_time: f64,
+    pub speed_gain: f64,
+    pub speed_ki: f64,
+    pub position_gain: f64,
+    pub command_bandwidth: f64,
+    pub command_filter_time: f64,
+    /// The surface on its attachment in series with one nut flank (rad/s).
+    pub surface_mode: f64,
+}
+
+/// Stability margins of a loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Margins {
+    /// Gain crossover (rad/s).
+    pub crossover: f64,
+    /// Phase margin (degrees).
+    pub phase_margin: f64,
+    /// Gain margin (dB; infinite when the phase never reaches −180°).
+    pub gain_margin_db: f64,
+}
+
+impl Loops {
+    /// The loops of the actuator `p` with its gains.
+    pub fn new(p: &Parameters) -> Result<Self, String> {
+        let a = Actuator::new(p)?;
+        let plant = Plant::new(&a);
+        Ok(Loops {
+            inertia: plant.inertia,
+            surface_inertia: plant.surface_inertia,
+            mode_stiffness: plant.mode_stiffness,
+            mode_damping: plant.mode_damping,
+            motor_per_rod: plant.motor_per_rod,
+            current_time: p.motor_inductance / p.ctrl_current_kp,
+            speed_gain: p.ctrl_speed_gain,
+            speed_ki: p.ctrl_speed_ki,
+            position_gain: p.ctrl_position_gain,
+            command_bandwidth: p.ctrl_command_bandwidth,
+            command_filter_time: p.ctrl_command_filter_time,
+            surface_mode: plant.surface_mode,
+        })
+    }
+
+    fn s(w: f64) -> Complex {
+        Complex::new(0.0, w)
+    }
+
+    /// Closed current loop 1/(τ_c s + 1).
+    fn current(&self, w: f64) -> Complex {
+        Complex::ONE.over(Self::s(w).scale(self.current_time).plus(Complex::ONE))
+    }
+
+    /// The spring–damper of the surface mode as an impedance on the speed difference,
+    /// Z = k/s + c (N·m·s/rad).
+    fn mode(&self, w: f64) -> Complex {
+        Complex::new(self.mode_damping, 0.0)
+            .plus(Complex::new(self.mode_stiffness, 0.0).over(Self::s(w)))
+    }
+
+    /// Motor speed per motor torque of the two-mass drive: the drive side J1 = J_eq − J2
+    /// coupled to the surface J2 through Z, ω1/T = (J2 s + Z)/(J1 s (J2 s + Z) + Z J2 s).
+    pub fn plant(&self, w: f64) -> Complex {
+        let s = Self::s(w);
+        let z = self.mode(w);
+        let (j1, j2) = (self.inertia - self.surface_inertia, self.surface_inertia);
+        let num = s.scale(j2).plus(z);
+        num.over(s.scale(j1).times(num).plus(z.times(s.scale(j2))))
+    }
+
+    /// Surface speed over motor speed (referred), ω2/ω1 = Z/(J2 s + Z).
+    pub fn surface_per_motor(&self, w: f64) -> Complex {
+        let z = self.mode(w);
+        z.over(Self::s(w).scale(self.surface_inertia).plus(z))
+    }
+
+    /// Open speed loop (K_v + K_i,v/s)·current(s)·plant(s).
+    pub fn speed_open(&self, w: f64) -> Complex {
+        let s = Self::s(w);
+        let pi = Complex::new(self.speed_gain, 0.0).plus(Complex::new(self.speed_ki, 0.0).over(s));
+        pi.times(self.current(w)).times(self.plant(w))
+    }
+
+    /// Closed speed loop T_v = L_v/(1 + L_v).
+    pub fn speed_closed(&self, w: f64) -> Complex {
+        let l = self.speed_open(w);
+        l.over(Complex::ONE.plus(l))
+    }
+
+    /// Open position loop (K_p/N)·T_v(s)/s.
+    pub fn position_open(&self, w: f64) -> Complex {
+        self.speed_closed(w)
+            .scale(self.position_gain / self.motor_per_rod)
+            .over(Self::s(w))
+    }
+
+    /// Rod position over shaped command with the speed feed-forward:
+    /// x/r = (N s + K_p)·T_v/(N s)/(1 + L_p) = (s·N/K_p + 1)·L_p/(1 + L_p).
+    pub fn tracking(&self, w: f64) -> Complex {
+        let l = self.position_open(w);
+        let ff = Self::s(w)
+            .scale(self.motor_per_rod / self.position_gain)
+            .plus(Complex::ONE);
+        ff.times(l).over(Complex::ONE.plus(l))
+    }
+
+    /// The command shaping in its linear range, 1/((s/k_r + 1)(τ_f s + 1)²).
+    pub fn shaping(&self, w: f64) -> Complex {
+        let s = Self::s(w);
+        let a = s.scale(1.0 / self.command_bandwidth).plus(Complex::ONE);
+        let b = s.scale(self.command_filter_time).plus(Complex::ONE);
+        Complex::ONE.over(a.times(b).times(b))
+    }
+
+    /// Command to surface angle, small signal: shaping × tracking × surface/rod.
+    pub fn command_response(&self, w: f64) -> Complex {
+        self.shaping(w)
+            .times(self.tracking(w))
+            .times(self.surface_per_motor(w))
+    }
+
+    /// Margins of the open loop `l` (crossover searched on a log grid from 0.1 rad/s, then
+    /// refined by bisection).
+    pub fn margins(l: impl Fn(f64) -> Complex) -> Margins {
+        let grid = |k: usize| 0.1 * 1.01f64.powi(k as i32);
+        let n = 2000; // 0.1 rad/s … 4.4e7 rad/s
+        let crossing = |f: &dyn Fn(f64) -> f64| {
+            (0..n)
+                .find(|&k| f(grid(k)) > 0.0 && f(grid(k + 1)) <= 0.0)
+                .map(|k| {
+                    let (mut lo, mut hi) = (grid(k), grid(k + 1));
+                    for _ in 0..60 {
+                        let mid = (lo * hi).sqrt();
+                        if f(mid) > 0.0 { lo = mid } else { hi = mid }
+                    }
+                    lo
+                })
+        };
+        let crossover = crossing(&|w| l(w).norm().ln()).unwrap_or(f64::NAN);
+        // unwrapped phase along the grid (the loops here lag monotonically)
+        let phase = |w: f64| {
+            let mut prev = l(grid(0)).arg();
+            let mut acc = prev;
+            let mut k = 0;
+            while grid(k) < w {
+                k += 1;
+                let next = l(grid(k).min(w)).arg();
+                let mut d = next - prev;
+                while d > PI {
+                    d -= 2.0 * PI
+                }
+                while d < -PI {
+                    d += 2.0 * PI
+                }
+                acc += d;
+                prev = next;
+            }
+            acc
+        };
+        let phase_margin = 180.0 + phase(crossover).to_degrees();
+        let gain_margin_db = crossing(&|w| phase(w) + PI)
+            .map(|w| -20.0 * l(w).norm().log10())
+            .unwrap_or(f64::INFINITY);
+        Margins {
+            crossover,
+            phase_margin,
+            gain_margin_db,
+        }
+    }
+
+    /// Largest |G(jω)| in dB over 0.1 rad/s … 10⁵ rad/s (a resonance peak when above 0).
+    pub fn peak_db(g: impl Fn(f64) -> Complex) -> f64 {
+        (0..=1200)
+            .map(|k| 0.1 * 10f64.powf(k as f64 / 200.0))
+            .map(|w| 20.0 * g(w).norm().log10())
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// The rigid plant of the module doc.
+struct Plant {
+    inertia: f64,
+    surface_inertia: f64,
+    mode_stiffness: f64,
+    mode_damping: f64,
+    motor_per_rod: f64,
+    surface_mode: f64,
+    arm0: f64,
+}
+
+impl Plant {
+    fn new(a: &Actuator) -> Self {
+        let n_gear = a.gear_ratio();
+        let motor_per_rod = n_gear / a.screw_ratio;
+        let (_, arm0) = a.rlc.length_and_arm(0.0);
+        let inertia = a.motor_shaft_inertia
+            + a.screw_shaft_inertia / (n_gear * n_gear)
+            + (a.rod_mass + a.surface_inertia / (arm0 * arm0)) / (motor_per_rod * motor_per_rod);
+        // surface on its attachment in series with one nut flank
+        let k_series = 1.0 / (1.0 / a.attachment_stiffness + 1.0 / a.screw.stiffness);
+        let n2 = motor_per_rod * motor_per_rod;
+        Plant {
+            inertia,
+            surface_inertia: a.surface_inertia / (arm0 * arm0 * n2),
+            mode_stiffness: k_series / n2,
+            mode_damping: a.attachment_damping / n2,
+            motor_per_rod,
+            surface_mode: arm0 * (k_series / a.surface_inertia).sqrt(),
+            arm0,
+        }
     }
 }
 
 /// Designs the gains for the actuator described by `p`.
 pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
     let a = Actuator::new(p)?;
-    let two_pi = 2.0 * std::f64::consts::PI;
+    let plant = Plant::new(&a);
+    let (n, j_eq, arm0) = (plant.motor_per_rod, plant.inertia, plant.arm0);
     let n_gear = a.gear_ratio();
-    // motor angle per rod metre
-    let n_total = n_gear / a.screw_ratio;
-    let (_, arm0) = a.rlc.length_and_arm(0.0);
     let (lo, hi) = t.deflection_range;
-    let arm_min = (0..=100)
+    let arms: Vec<f64> = (0..=100)
         .map(|k| a.rlc.length_and_arm(lo + (hi - lo) * k as f64 / 100.0).1)
-        .fold(f64::INFINITY, f64::min);
-    let j_eq = a.motor_shaft_inertia
-        + a.screw_shaft_inertia / (n_gear * n_gear)
-        + (a.rod_mass + a.surface_inertia / (arm0 * arm0)) / (n_total * n_total);
+        .collect();
+    let arm_min = arms.iter().copied().fold(f64::INFINITY, f64::min);
+    let arm_max = arms.iter().copied().fold(0.0, f64::max);
 
-    // surface on its attachment in series with one nut flank: the mode the slew must not ring
-    let k_series = 1.0 / (1.0 / a.attachment_stiffness + 1.0 / a.screw.stiffness);
-    let surface_mode = arm0 * (k_series / a.surface_inertia).sqrt();
-
+    // current loop
     let series_r = a.motor.resistance_20 + a.pde.conduction_resistance;
-    let omega_c = (two_pi * 1000.0).min(two_pi * p.pde_switching_frequency / 20.0);
-    let omega_v = omega_c / 10.0;
-    let omega_p = omega_v / 20.0;
-    let speed_gain = j_eq * omega_v;
+    let omega_c = (2.0 * PI * 1000.0).min(2.0 * PI * p.pde_switching_frequency / 20.0);
+    // speed loop
+    // speed loop: the drive side as a matched damper of the surface mode, K_v = J1·ω_s, with
+    // the crossover K_v/J_eq at most ω_c/10
+    let drive_side = j_eq - plant.surface_inertia;
+    let speed_gain = (drive_side * plant.surface_mode).min(j_eq * omega_c / SPEED_SEPARATION);
+    let omega_v = speed_gain / j_eq;
+    let speed_ki = speed_gain * omega_v / SPEED_ZERO_RATIO;
+    let torque_limit = TORQUE_LIMIT_FRACTION * p.motor_peak_torque;
 
     // load torque at the motor at the smallest arm, forward efficiencies
     let rod_force = t.hinge_moment.abs() / arm_min;
     let load_torque = rod_force * a.screw_ratio / (p.screw_efficiency * n_gear * p.gear_efficiency);
     let kt = a.motor.torque_constant;
     let electrical_limit = (t.supply_voltage - series_r * load_torque / kt) / kt;
-    // limit at θ = 0 (the controller scales it by b(θ)/b(0)); the droop is added at the
-    // smallest arm, where the load torque is largest
-    let wanted = (t.surface_rate * arm_min * n_total + load_torque / speed_gain) * arm0 / arm_min;
-    let speed_limit = wanted.min(0.95 * electrical_limit);
-    if speed_limit <= 0.0 {
+    let spare = ACCELERATION_SHARE * (torque_limit - load_torque);
+    if electrical_limit <= 0.0 || spare <= 0.0 {
         return Err(format!(
-            "the motor cannot turn against the design load: U_S = {} V is below the resistive drop {:.1} V at {:.2} N.m",
+            "the motor cannot slew against the design load: {load_torque:.2} N.m at the motor \
+             (U_S = {} V, resistive drop {:.1} V; {ACCELERATION_SHARE} x torque limit {:.2} N.m)",
             t.supply_voltage,
             series_r * load_torque / kt,
-            load_torque
+            torque_limit
         ));
     }
+    // command shaping: the filter's peak acceleration on the rate-limited ramp, Ω_max/(e·τ_f)
+    // (two stages τ_f: acceleration Ω_max·t/τ_f²·e^(−t/τ_f), largest at t = τ_f), equals what
+    // the spare torque gives the surface
+    let surface_acceleration = spare / j_eq / (n * arm0);
+    let filter_time = t.surface_rate / (std::f64::consts::E * surface_acceleration);
+    // the limit at θ is ω_max·b(θ)/b0: the electrical cap holds where the arm is largest
+    let speed_limit = (SPEED_LIMIT_MARGIN * t.surface_rate * arm0 * n)
+        .min(0.95 * electrical_limit * arm0 / arm_max);
+
+    // position loop: the largest crossover with the phase margin, below the surface mode
+    let loops = |position_gain: f64| Loops {
+        inertia: j_eq,
+        surface_inertia: plant.surface_inertia,
+        mode_stiffness: plant.mode_stiffness,
+        mode_damping: plant.mode_damping,
+        motor_per_rod: n,
+        current_time: 1.0 / omega_c,
+        speed_gain,
+        speed_ki,
+        position_gain,
+        command_bandwidth: COMMAND_BANDWIDTH_RATIO / filter_time,
+        command_filter_time: filter_time,
+        surface_mode: plant.surface_mode,
+    };
+    let pm = |omega_p: f64| {
+        let l = loops(omega_p * n);
+        Loops::margins(|w| l.position_open(w)).phase_margin
+    };
+    let (mut w_lo, mut w_hi) = (1e-3 * omega_v, omega_v);
+    for _ in 0..60 {
+        let mid = (w_lo * w_hi).sqrt();
+        if pm(mid) >= POSITION_PHASE_MARGIN {
+            w_lo = mid
+        } else {
+            w_hi = mid
+        }
+    }
+    let omega_p = w_lo.min(POSITION_MODE_FRACTION * plant.surface_mode);
+
     Ok(Gains {
-        ctrl_position_gain: omega_p * n_total,
+        ctrl_rate_limit: t.surface_rate,
+        ctrl_command_bandwidth: COMMAND_BANDWIDTH_RATIO / filter_time,
+        ctrl_command_filter_time: filter_time,
+        ctrl_position_gain: omega_p * n,
         ctrl_speed_limit: speed_limit,
         ctrl_speed_gain: speed_gain,
-        ctrl_torque_limit: TORQUE_LIMIT_FRACTION * p.motor_peak_torque,
+        ctrl_speed_ki: speed_ki,
+        ctrl_speed_antiwindup_gain: omega_v,
+        ctrl_torque_limit: torque_limit,
         ctrl_current_kp: p.motor_inductance * omega_c,
         ctrl_current_ki: series_r * omega_c,
         ctrl_antiwindup_gain: omega_c,
-        ctrl_speed_filter_time: 15.0 / surface_mode,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rudder() -> Targets {
+        Targets {
+            surface_rate: 38f64.to_radians(),
+            deflection_range: (0.0, 30f64.to_radians()),
+            hinge_moment: 3050.0,
+            supply_voltage: 270.0,
+        }
+    }
+
+    #[test]
+    fn margins_of_a_known_loop() {
+        // L = ω0/(s (s/ω1 + 1)): crossover where ω0 = ω·sqrt(1 + (ω/ω1)²), PM = 90° − atan(ωc/ω1)
+        let (w0, w1) = (100.0, 200.0);
+        let m = Loops::margins(|w| {
+            let s = Complex::new(0.0, w);
+            Complex::new(w0, 0.0).over(s.times(s.scale(1.0 / w1).plus(Complex::ONE)))
+        });
+        let wc = w1 * ((-1.0 + (1.0 + 4.0 * (w0 / w1).powi(2)).sqrt()) / 2.0).sqrt();
+        assert!(
+            (m.crossover - wc).abs() < 1e-6 * wc,
+            "{} vs {wc}",
+            m.crossover
+        );
+        let pm = 90.0 - (wc / w1).atan().to_degrees();
+        assert!(
+            (m.phase_margin - pm).abs() < 1e-6,
+            "{} vs {pm}",
+            m.phase_margin
+        );
+        assert!(m.gain_margin_db.is_infinite());
+    }
+
+    #[test]
+    fn the_designed_loops_have_the_stated_margins() {
+        let p = Parameters::default();
+        let mut q = p.clone();
+        design(&p, &rudder()).unwrap().apply(&mut q);
+        let l = Loops::new(&q).unwrap();
+        let speed = Loops::margins(|w| l.speed_open(w));
+        let position = Loops::margins(|w| l.position_open(w));
+        eprintln!("speed {speed:?}\nposition {position:?}");
+        // speed loop: the matched damper K_v = J1·ω_s, its crossover at most ω_c/10, phase
+        // margin ≥ 70°
+        let omega_c = 2.0 * PI * 1000.0;
+        let j1 = l.inertia - l.surface_inertia;
+        assert!((q.ctrl_speed_gain / (j1 * l.surface_mode) - 1.0).abs() < 1e-12);
+        assert!(speed.crossover <= omega_c / SPEED_SEPARATION, "{speed:?}");
+        assert!(speed.phase_margin >= SPEED_PHASE_MARGIN, "{speed:?}");
+        // position loop: the stated phase margin (or more where the surface mode caps it), a
+        // gain margin of at least 10 dB, the crossover at most an eighth of the surface mode
+        assert!(
+            position.phase_margin >= POSITION_PHASE_MARGIN - 1e-6,
+            "{position:?}"
+        );
+        assert!(position.gain_margin_db >= 10.0, "{position:?}");
+        let omega_p = q.ctrl_position_gain / l.motor_per_rod;
+        assert!(omega_p <= POSITION_MODE_FRACTION * l.surface_mode * (1.0 + 1e-12));
+        // the loop crosses over near K_p/N (the closed speed loop is near 1 there)
+        assert!(
+            (position.crossover / omega_p - 1.0).abs() < 0.15,
+            "{position:?}"
+        );
+        // small signal, command to rod: no resonance peak (≤ 0 dB within 0.01 dB)
+        let peak = Loops::peak_db(|w| l.command_response(w));
+        eprintln!("command response peak {peak:.3} dB");
+        assert!(peak <= 0.01, "peak {peak} dB");
+    }
+}
+#[cfg(test)]
+mod print_design {
+    #[test]
+    #[ignore]
+    fn print() {
+        let p = super::Parameters::default();
+        let g = super::design(&p, &super::tests_targets()).unwrap();
+        println!("{g:#?}");
+        let mut q = p.clone();
+        g.apply(&mut q);
+        let l = super::Loops::new(&q).unwrap();
+        println!("speed {:?}", super::Loops::margins(|w| l.speed_open(w)));
+        println!(
+            "position {:?}",
+            super::Loops::margins(|w| l.position_open(w))
+        );
+        println!(
+            "cmd peak {:?} dB",
+            super::Loops::peak_db(|w| l.command_response(w))
+        );
+        println!(
+            "tracking peak {:?} dB",
+            super::Loops::peak_db(|w| l.tracking(w).times(l.surface_per_motor(w)))
+        );
+        println!(
+            "surface mode {} rad/s, J_eq {} J2 {}",
+            l.surface_mode, l.inertia, l.surface_inertia
+        );
+    }
+}
+#[cfg(test)]
+fn tests_targets() -> Targets {
+    Targets {
+        surface_rate: 38f64.to_radians(),
+        deflection_range: (0.0, 30f64.to_radians()),
+        hinge_moment: 3050.0,
+        supply_voltage: 270.0,
+    }
 }

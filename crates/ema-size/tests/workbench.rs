@@ -536,21 +536,24 @@ fn sweeps_show_the_trends_physics_demands() {
 // ---------------------------------------------------------------------------------------------
 // frequency response
 
-/// The analytic small-signal response of the cascade, from the controller parameters.
+/// The analytic small-signal response of the servo, from the controller parameters.
 ///
-/// Derivation (rigid drive train, zero hinge moment, no saturation, friction neglected):
-/// - position loop: motor speed demand `w_d = K_p·(x_ref − x)`, filtered
-///   `w_f = w_d/(τ_f s + 1)` with τ_f = `ctrl_speed_filter_time`;
-/// - speed loop: torque `K_v·(w_f − ω)` through the current loop, first order with
-///   τ_c = L/`ctrl_current_kp` (the PI cancels the winding pole: K_p,i = L·ω_c), on the drive
-///   inertia referred to the motor J = J_m + J_g/N_g² + (M + I_s/b0²)/N², so
-///   `ω/w_f = K_v/(J s (τ_c s + 1) + K_v)`;
-/// - kinematics: rod speed ω/N with N = N_g/(l/2π) motor radians per rod metre; surface
-///   angle θ = x/b0 and rod demand x_ref = b0·θ_ref to first order (b0 the arm at θ = 0).
+/// Derivation (zero hinge moment, no saturation, friction neglected; the drive train rigid up
+/// to the rod, the surface on its attachment in series with one nut flank):
+/// - command shaping in its linear range: rod demand x_ref = b0·θ_ref to first order (b0 the
+///   arm at θ = 0), rate limiter 1/(s/k_r + 1), k_r = `ctrl_command_bandwidth`, two filter
+///   stages 1/(τ_f s + 1)² with τ_f = `ctrl_command_filter_time`: the shaped command r;
+/// - position loop with speed feed-forward: speed demand `w_d = N·s·r + K_p·(r − x)`, N =
+///   N_g/(l/2π) motor radians per rod metre;
+/// - speed PI `T = (K_v + K_i/s)(w_d − ω)` through the current loop, first order with
+///   τ_c = L/`ctrl_current_kp` (the PI cancels the winding pole, the back-EMF is fed forward);
+/// - two-mass drive: J1 = J_eq − J2 (motor, gears, screw, rod) and J2 = I_s/(b0 N)² coupled by
+///   k/N² and c/N² (k: attachment in series with a nut flank, c: attachment damping):
+///   ω1/T = (J2 s + Z)/(J1 s (J2 s + Z) + Z J2 s), Z = k/(N² s) + c/N², ω2/ω1 = Z/(J2 s + Z);
+/// - rod x = ω1/(N s); surface θ = ω2/(N b0 s).
 ///
-/// Open loop `L(s) = (K_p/N)·1/(τ_f s + 1)·K_v/(J s (τ_c s + 1) + K_v)·1/s`; θ/θ_ref = L/(1 + L).
-/// Dominant part: with K_v/J = ω_v ≫ ω_p = K_p/N this is the second order
-/// ω_n² = ω_p/τ_f, 2ζω_n = 1/τ_f (rudder baseline: f_n = 3.93 Hz, ζ = 0.39).
+/// θ/θ_ref = shaping · (N s + K_p)·G/(N s + K_p·G) · ω2/ω1, G = C·P/(1 + C·P) the closed speed
+/// loop (C the PI with the current loop, P = ω1/T).
 fn reference(p: &Parameters) -> impl Fn(f64) -> Complex<f64> + use<> {
     let a = Actuator::new(p).expect("a valid actuator");
     let n_gear = a.gear_ratio();
@@ -559,17 +562,26 @@ fn reference(p: &Parameters) -> impl Fn(f64) -> Complex<f64> + use<> {
     let j = a.motor_shaft_inertia
         + a.screw_shaft_inertia / (n_gear * n_gear)
         + (a.rod_mass + a.surface_inertia / (b0 * b0)) / (n * n);
-    let (kp, kv, tau_f, tau_c) = (
-        p.ctrl_position_gain,
-        p.ctrl_speed_gain,
-        p.ctrl_speed_filter_time,
+    let j2 = a.surface_inertia / (b0 * b0 * n * n);
+    let j1 = j - j2;
+    let k_series = 1.0 / (1.0 / a.attachment_stiffness + 1.0 / a.screw.stiffness);
+    let (k, c) = (k_series / (n * n), a.attachment_damping / (n * n));
+    let (kp, kv, ki) = (p.ctrl_position_gain, p.ctrl_speed_gain, p.ctrl_speed_ki);
+    let (kr, tau_f, tau_c) = (
+        p.ctrl_command_bandwidth,
+        p.ctrl_command_filter_time,
         p.motor_inductance / p.ctrl_current_kp,
     );
     move |f: f64| {
         let s = Complex::new(0.0, 2.0 * std::f64::consts::PI * f);
         let one = Complex::new(1.0, 0.0);
-        let l = (kp / n) / (tau_f * s + one) * kv / (j * s * (tau_c * s + one) + kv) / s;
-        l / (one + l)
+        let shaping = one / ((s / kr + one) * (tau_f * s + one) * (tau_f * s + one));
+        let z = k / s + c;
+        let plant = (j2 * s + z) / (j1 * s * (j2 * s + z) + z * j2 * s);
+        let cp = (kv + ki / s) / (tau_c * s + one) * plant;
+        let g = cp / (one + cp);
+        let tracking = (n * s + kp) * g / (n * s + kp * g);
+        shaping * tracking * z / (j2 * s + z)
     }
 }
 
@@ -591,8 +603,8 @@ fn reference_bandwidth(g: &impl Fn(f64) -> Complex<f64>) -> f64 {
 #[test]
 fn the_frequency_response_matches_the_analytic_reference() {
     let t = baseline();
-    // small signal: 0.2° keeps the speed demand unsaturated through the resonance (saturation
-    // starts at a 1.3° position error; the error reaches 1.7× the amplitude near 5 Hz)
+    // small signal: 0.2° keeps every limit unsaturated to 15 Hz (the command rate limit
+    // 38 °/s against 2π·15 Hz·0.2° = 18.8 °/s)
     let spec = FreqSpec {
         amplitude: 0.2f64.to_radians(),
         frequencies: freq::parse_frequencies("0.3:15:15").unwrap(),
@@ -663,7 +675,8 @@ fn the_frequency_response_matches_the_analytic_reference() {
             .all(|w| w[1].phase_deg < w[0].phase_deg && w[0].phase_deg < 0.0)
     );
 
-    // 1° saturates the speed demand near the resonance (and only there), and the gain drops there
+    // 1° stays small-signal at 1 and 4 Hz (25 °/s at 4 Hz, below the 38 °/s command rate
+    // limit) and saturates the command rate limit at 15 Hz (94 °/s), where the gain drops
     let spec = FreqSpec {
         amplitude: 1f64.to_radians(),
         frequencies: vec![1.0, 4.0, 15.0],
@@ -671,13 +684,13 @@ fn the_frequency_response_matches_the_analytic_reference() {
     let big = freq::run(&t, &spec, 0.0).unwrap();
     let sat: Vec<f64> = big.points.iter().map(|p| p.saturated).collect();
     assert!(
-        sat[0] == 0.0 && sat[1] > 0.0 && sat[2] == 0.0,
+        sat[0] == 0.0 && sat[1] == 0.0 && sat[2] > 0.0,
         "saturated fractions {sat:?}"
     );
     assert!(
-        big.points[1].gain_db < 20.0 * g(4.0).norm().log10() - 0.5,
-        "1° at 4 Hz: {:.3} dB",
-        big.points[1].gain_db
+        big.points[2].gain_db < 20.0 * g(15.0).norm().log10() - 0.5,
+        "1° at 15 Hz: {:.3} dB",
+        big.points[2].gain_db
     );
 }
 

@@ -27,7 +27,6 @@ use crate::report::ReportError;
 use crate::report::chart::{Figure, Line, PALETTE, Panel, write_figure};
 use crate::units::{self, Dimension};
 use ema::model::EmaModel;
-use ema::model::actuator::ix;
 use ema::model::variables::Inputs;
 use fmi_export::contract::{FmuModel, StepError};
 use rayon::prelude::*;
@@ -250,21 +249,8 @@ fn dwell_run(
             }
         })?;
         theta.push(m.outputs().theta);
-        if (count_from..n).contains(&(k + 1)) {
-            let a = m
-                .actuator()
-                .ok_or_else(|| SimulationError("the model is not initialised".into()))?;
-            let x = m.state();
-            let c = &a.controller;
-            let arm = a.rlc.length_and_arm(x[ix::SURFACE_ANGLE]).1;
-            let speed = c.position_gain * (a.rlc.extension(u) - x[ix::ROD_POSITION]);
-            let torque = c.speed_gain * (x[ix::SPEED_DEMAND] - x[ix::MOTOR_SPEED]);
-            if speed.abs() >= c.speed_limit * arm * a.inv_arm_at_zero
-                || torque.abs() >= c.torque_limit
-                || m.outputs().duty.abs() >= 1.0 - 1e-9
-            {
-                saturated += 1;
-            }
+        if (count_from..n).contains(&(k + 1)) && m.controller_saturated() {
+            saturated += 1;
         }
     }
     Ok((theta, saturated))

@@ -1,0 +1,441 @@
+//! The servo against ema-brief §6 and §6.2 wherever the rudder actuator operates: the large
+//! step (0 → 30°, 3050 N·m) in every corner of the qualification envelope (−55/20/70 °C ×
+//! 250/270/280 V × hinge moment 0, +100 % opposing, −100 % aiding), judged by the §6.1
+//! figures (crate `step-response`); small steps (0.5° and 2°, from 0° and from 15°: overshoot
+//! < 10 %, no limit cycle above 0.02°); the closed-loop frequency response at 1° (peak
+//! ≤ +2 dB); and the peak motor torque against the rating in the case and in reversals.
+//! Each run goes through the FMU contract (`FmuModel`), as an importer steps the FMU.
+//!
+//! `cargo test --release -p ema --test servo -- --nocapture` prints the tables.
+
+mod common;
+
+use common::{Run, simulate};
+use ema::model::tuning::{self, Loops, Targets};
+use ema::model::variables::{Inputs, Parameters};
+use step_response::{StepFigures, step_figures};
+
+const TARGET: f64 = 0.523_598_775_598_298_8; // 30°
+const LOAD: f64 = 3050.0;
+const TEMPERATURES: [f64; 3] = [-55.0, 20.0, 70.0];
+const VOLTAGES: [f64; 3] = [250.0, 270.0, 280.0];
+const LOAD_FRACTIONS: [f64; 3] = [0.0, 1.0, -1.0];
+
+/// One corner of the envelope.
+#[derive(Debug, Clone, Copy)]
+struct Corner {
+    celsius: f64,
+    volts: f64,
+    /// Hinge moment / 3050 N·m: positive opposes the motion, negative aids it.
+    load: f64,
+}
+
+fn inputs(theta_ref: f64, c: &Corner) -> Inputs {
+    Inputs {
+        theta_ref,
+        hinge_moment: c.load * LOAD,
+        supply_voltage: c.volts,
+        temperature: c.celsius + 273.15,
+        ..Inputs::default()
+    }
+}
+
+fn corners() -> Vec<Corner> {
+    let mut v = Vec::new();
+    for &celsius in &TEMPERATURES {
+        for &volts in &VOLTAGES {
+            for &load in &LOAD_FRACTIONS {
+                v.push(Corner {
+                    celsius,
+                    volts,
+                    load,
+                });
+            }
+        }
+    }
+    v
+}
+
+/// Runs `f` over `items` on every core (std threads, in order).
+fn parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let n = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let chunk = items.len().div_ceil(n).max(1);
+    std::thread::scope(|s| {
+        let handles: Vec<_> = items
+            .chunks(chunk)
+            .map(|part| s.spawn(|| part.iter().map(&f).collect::<Vec<R>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a corner panicked"))
+            .collect()
+    })
+}
+
+/// The §6.1 figures of a run from sample `from` on (θ0 = θ there, time from there).
+fn figures(run: &Run, from: usize, theta0: f64, theta_ref: f64) -> StepFigures {
+    let t0 = run.time[from];
+    let time: Vec<f64> = run.time[from..].iter().map(|t| t - t0).collect();
+    let theta: Vec<f64> = run.out[from..].iter().map(|o| o.theta).collect();
+    let rate: Vec<f64> = run.out[from..].iter().map(|o| o.theta_dot).collect();
+    step_figures(&time, &theta, &rate, theta0, theta_ref).expect("figures")
+}
+
+struct Large {
+    corner: Corner,
+    f: StepFigures,
+    /// Peak |motor torque| / motor peak torque.
+    torque_ratio: f64,
+    /// Peak |winding current| / (peak torque / K_T,20).
+    current_ratio: f64,
+}
+
+fn large_step(p: &Parameters, c: &Corner) -> Large {
+    let run = simulate(p, |_| inputs(TARGET, c), 1.5, 1e-3);
+    assert!(run.error.is_none(), "{c:?}: {:?}", run.error);
+    let kt = p.motor_stall_torque / p.motor_stall_current;
+    Large {
+        corner: *c,
+        f: figures(&run, 0, 0.0, TARGET),
+        torque_ratio: run.max_abs(|o| o.motor_torque) / p.motor_peak_torque,
+        current_ratio: run.max_abs(|o| o.motor_current) * kt / p.motor_peak_torque,
+    }
+}
+
+fn table_large(rows: &[Large]) {
+    eprintln!(
+        "| T (°C) | U (V) | load | settling (s) | overshoot (%) | ss error (%) | max rate (°/s) | avg rate (°/s) | torque/rating | current/peak |"
+    );
+    eprintln!("|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        eprintln!(
+            "| {} | {} | {:+} | {:.3} | {:.2} | {:.3} | {:.2} | {:.2} | {:.4} | {:.4} |",
+            r.corner.celsius,
+            r.corner.volts,
+            r.corner.load,
+            r.f.settling_time,
+            100.0 * r.f.overshoot,
+            100.0 * r.f.steady_state_error,
+            r.f.max_rate.to_degrees(),
+            r.f.avg_rate.to_degrees(),
+            r.torque_ratio,
+            r.current_ratio
+        );
+    }
+}
+
+/// The requirements of ema-brief §6 a large-step row fails (empty: it passes).
+fn failures(r: &Large) -> Vec<String> {
+    let f = &r.f;
+    let mut v = Vec::new();
+    if f.settling_time > 0.85 {
+        v.push(format!("settling {:.3} s > 0.85 s", f.settling_time));
+    }
+    if f.overshoot >= 0.10 {
+        v.push(format!("overshoot {:.1} %", 100.0 * f.overshoot));
+    }
+    if f.steady_state_error >= 0.01 {
+        v.push(format!("ss error {:.2} %", 100.0 * f.steady_state_error));
+    }
+    if f.max_rate.to_degrees() > 40.0 {
+        v.push(format!("max rate {:.2} deg/s", f.max_rate.to_degrees()));
+    }
+    if f.avg_rate.to_degrees() < 32.0 {
+        v.push(format!("avg rate {:.2} deg/s", f.avg_rate.to_degrees()));
+    }
+    if r.torque_ratio > 1.0 {
+        v.push(format!("motor torque {:.4} x rating", r.torque_ratio));
+    }
+    v
+}
+
+#[test]
+fn the_large_step_meets_every_requirement_in_every_corner_of_the_envelope() {
+    let p = Parameters::default();
+    let rows = parallel(&corners(), |c| large_step(&p, c));
+    table_large(&rows);
+    let bad: Vec<String> = rows
+        .iter()
+        .filter_map(|r| {
+            let f = failures(r);
+            (!f.is_empty()).then(|| format!("{:?}: {}", r.corner, f.join(", ")))
+        })
+        .collect();
+    assert!(bad.is_empty(), "failing corners:\n{}", bad.join("\n"));
+}
+
+/// A small step of `amplitude` from `from` (reached first and held 1 s), at 20 °C, 270 V with
+/// hinge moment `load`: the §6.1 figures of the small step and the peak-to-peak of θ over its
+/// last second (a limit cycle).
+fn small_step(p: &Parameters, from: f64, amplitude: f64, load: f64) -> (StepFigures, f64) {
+    let c = Corner {
+        celsius: 20.0,
+        volts: 270.0,
+        load: load / LOAD,
+    };
+    let t_step = 1.0;
+    let stop = 3.0;
+    let run = simulate(
+        p,
+        |t| {
+            inputs(
+                if t < t_step - 1e-9 {
+                    from
+                } else {
+                    from + amplitude
+                },
+                &c,
+            )
+        },
+        stop,
+        1e-3,
+    );
+    assert!(run.error.is_none(), "{:?}", run.error);
+    let k = run.time.iter().position(|&t| t >= t_step - 1e-9).unwrap();
+    let theta0 = run.out[k].theta;
+    let f = figures(&run, k, theta0, from + amplitude);
+    let last: Vec<f64> = run
+        .time
+        .iter()
+        .zip(&run.out)
+        .filter(|(t, _)| **t >= stop - 1.0)
+        .map(|(_, o)| o.theta)
+        .collect();
+    let pp = last.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - last.iter().copied().fold(f64::INFINITY, f64::min);
+    (f, pp)
+}
+
+#[test]
+fn small_steps_overshoot_less_than_10_percent_without_a_limit_cycle() {
+    let p = Parameters::default();
+    let mut cases = Vec::new();
+    for from in [0.0, 15.0] {
+        for a in [0.5, 2.0, -0.5, -2.0] {
+            for load in [0.0, LOAD] {
+                cases.push((from, a, load));
+            }
+        }
+    }
+    let rows = parallel(&cases, |&(from, a, load)| {
+        small_step(&p, f64::to_radians(from), f64::to_radians(a), load)
+    });
+    eprintln!(
+        "| from (°) | step (°) | load (N.m) | overshoot (%) | settling (s) | ss error (%) | limit cycle p-p (°) |"
+    );
+    eprintln!("|---|---|---|---|---|---|---|");
+    let mut bad = Vec::new();
+    for ((from, a, load), (f, pp)) in cases.iter().zip(&rows) {
+        eprintln!(
+            "| {from} | {a:+} | {load} | {:.2} | {:.3} | {:.3} | {:.5} |",
+            100.0 * f.overshoot,
+            f.settling_time,
+            100.0 * f.steady_state_error,
+            pp.to_degrees()
+        );
+        if f.overshoot >= 0.10 || pp.to_degrees() / 2.0 > 0.02 {
+            bad.push(format!(
+                "from {from}° step {a}° load {load}: overshoot {:.1} %, limit cycle {:.4}° p-p",
+                100.0 * f.overshoot,
+                pp.to_degrees()
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// Gain of θ/θ_ref at `f` Hz for a sine of `amplitude` about 0 at 20 °C, 270 V, no load: sine
+/// dwell, the first two periods (at least 0.5 s) discarded, four whole periods fitted by least
+/// squares.
+fn gain_at(p: &Parameters, f: f64, amplitude: f64) -> f64 {
+    let period = 1.0 / f;
+    let settle = (2.0 * period).max(0.5);
+    let settle = (settle / period).ceil() * period;
+    let stop = settle + 4.0 * period;
+    let step = period / 200.0_f64.max((period / 1e-3).ceil());
+    let w = 2.0 * std::f64::consts::PI * f;
+    let c = Corner {
+        celsius: 20.0,
+        volts: 270.0,
+        load: 0.0,
+    };
+    let run = simulate(p, |t| inputs(amplitude * (w * t).sin(), &c), stop, step);
+    assert!(run.error.is_none(), "{f} Hz: {:?}", run.error);
+    // least squares of θ ≈ a sin + b cos + c over [settle, stop)
+    let (mut ss, mut cc, mut sc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut n = 0.0;
+    let (mut s1, mut c1, mut y1) = (0.0, 0.0, 0.0);
+    for (t, o) in run.time.iter().zip(&run.out) {
+        if *t < settle - 1e-12 || *t >= stop - 1e-12 {
+            continue;
+        }
+        let (s, co, y) = ((w * t).sin(), (w * t).cos(), o.theta);
+        ss += s * s;
+        cc += co * co;
+        sc += s * co;
+        ys += y * s;
+        yc += y * co;
+        s1 += s;
+        c1 += co;
+        y1 += y;
+        n += 1.0;
+    }
+    // whole periods on a uniform grid: the sums decouple to round-off; solve the 3×3 anyway
+    let m = [[ss, sc, s1], [sc, cc, c1], [s1, c1, n]];
+    let r = [ys, yc, y1];
+    let x = solve3(m, r);
+    x[0].hypot(x[1]) / amplitude
+}
+
+fn solve3(m: [[f64; 3]; 3], r: [f64; 3]) -> [f64; 3] {
+    let det = |a: [[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d = det(m);
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut a = m;
+        for i in 0..3 {
+            a[i][k] = r[i];
+        }
+        *xk = det(a) / d;
+    }
+    x
+}
+
+#[test]
+fn the_frequency_response_at_1_degree_peaks_at_most_2_db() {
+    let p = Parameters::default();
+    let freqs: Vec<f64> = (0..=24)
+        .map(|k| 0.2 * (15.0f64 / 0.2).powf(k as f64 / 24.0))
+        .collect();
+    let gains = parallel(&freqs, |&f| gain_at(&p, f, 1f64.to_radians()));
+    let loops = Loops::new(&p).unwrap();
+    eprintln!("| f (Hz) | gain (dB) | linear model (dB) |");
+    eprintln!("|---|---|---|");
+    for (f, g) in freqs.iter().zip(&gains) {
+        let model = loops
+            .command_response(2.0 * std::f64::consts::PI * f)
+            .norm();
+        eprintln!(
+            "| {f:.3} | {:.3} | {:.3} |",
+            20.0 * g.log10(),
+            20.0 * model.log10()
+        );
+    }
+    let peak = gains
+        .iter()
+        .map(|g| 20.0 * g.log10())
+        .fold(f64::NEG_INFINITY, f64::max);
+    eprintln!("peak {peak:.3} dB");
+    assert!(peak <= 2.0, "resonance peak {peak:.3} dB");
+    // the low-frequency gain is 1 (the servo follows a slow command: the fit works)
+    assert!((gains[0] - 1.0).abs() < 0.01, "gain at 0.2 Hz {}", gains[0]);
+}
+
+/// Reversals: ±20° square wave at 1 Hz (two reversals at full rate), in the cold, nominal and
+/// hot, unloaded and with the design hinge moment; the peak motor torque against its rating.
+#[test]
+fn the_motor_torque_holds_its_rating_in_reversals() {
+    let p = Parameters::default();
+    let mut cases = Vec::new();
+    for &celsius in &TEMPERATURES {
+        for &load in &LOAD_FRACTIONS {
+            cases.push(Corner {
+                celsius,
+                volts: 270.0,
+                load,
+            });
+        }
+    }
+    let rows = parallel(&cases, |c| {
+        let a = 20f64.to_radians();
+        let run = simulate(
+            &p,
+            |t| inputs(if (t % 1.0) < 0.5 { a } else { -a }, c),
+            2.0,
+            1e-3,
+        );
+        assert!(run.error.is_none(), "{c:?}: {:?}", run.error);
+        run.max_abs(|o| o.motor_torque) / p.motor_peak_torque
+    });
+    let mut worst: f64 = 0.0;
+    for (c, r) in cases.iter().zip(&rows) {
+        eprintln!("{c:?}: peak motor torque {r:.5} x rating");
+        worst = worst.max(*r);
+    }
+    // the torque limit is 0.995 of the rating and the loop overshoots it by under 0.5 %
+    assert!(worst <= 1.0, "peak motor torque {worst:.5} x rating");
+    // and the limit is used: the reversals reach it (else the test proves nothing)
+    assert!(worst >= tuning::TORQUE_LIMIT_FRACTION - 0.01, "{worst}");
+}
+
+#[test]
+fn the_baseline_gains_are_the_tuning_rules_applied_to_the_baseline() {
+    let p = Parameters::default();
+    let mut designed = p.clone();
+    tuning::design(
+        &p,
+        &Targets {
+            surface_rate: 38f64.to_radians(),
+            deflection_range: (0.0, TARGET),
+            hinge_moment: LOAD,
+            supply_voltage: 270.0,
+        },
+    )
+    .unwrap()
+    .apply(&mut designed);
+    assert_eq!(
+        designed, p,
+        "modelDescription/EMA.xml gains differ from tuning::design"
+    );
+}
+
+#[test]
+#[ignore]
+fn dump() {
+    let mut p = Parameters::default();
+    if let Ok(set) = std::env::var("SET") {
+        for kv in set.split(',') {
+            let (k, v) = kv.split_once('=').unwrap();
+            let var = ema::model::variables::by_name(k).unwrap();
+            p.set_real(var.vr, v.parse().unwrap());
+        }
+    }
+    let c = Corner {
+        celsius: std::env::var("C")
+            .map(|s| s.parse().unwrap())
+            .unwrap_or(20.0),
+        volts: 270.0,
+        load: std::env::var("L")
+            .map(|s| s.parse().unwrap())
+            .unwrap_or(1.0),
+    };
+    let th: f64 = std::env::var("TH")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(30.0);
+    let run = simulate(&p, |_| inputs(th.to_radians(), &c), 1.5, 1e-3);
+    let every: usize = std::env::var("EVERY")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(10);
+    println!("maxrate {:.2}", run.max_abs(|o| o.theta_dot).to_degrees());
+    for (k, (t, o)) in run.time.iter().zip(&run.out).enumerate() {
+        if k % every == 0
+            || k < std::env::var("FIRST")
+                .map(|s| s.parse().unwrap())
+                .unwrap_or(30)
+        {
+            println!(
+                "{t:.3} th {:.4} rate {:.2} tm {:.2} i {:.2} wm {:.1} rod {:.6}",
+                o.theta.to_degrees(),
+                o.theta_dot.to_degrees(),
+                o.motor_torque,
+                o.motor_current,
+                o.motor_speed,
+                o.rod_position
+            );
+        }
+    }
+}
