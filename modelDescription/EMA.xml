@@ -412,29 +412,29 @@
     <ScalarVariable name="ctrl_rate_limit" valueReference="1079" causality="parameter" variability="fixed" description="Surface-rate limit of the command shaping (rate limiter on the rod demand, times the arm b(theta))">
       <Real unit="rad/s" displayUnit="deg/s" min="1e-06" max="100.0" start="0.6632251157578453"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning: 1/ctrl_command_filter_time (small steps commanded as a critically damped second order) -->
+    <!-- Designed by ema::model::tuning: 8/ctrl_command_filter_time (the rate limiter's linear range, faster than the filter) -->
     <ScalarVariable name="ctrl_command_bandwidth" valueReference="1080" causality="parameter" variability="fixed" description="Bandwidth of the command rate limiter's linear range: rod demand rate per metre of demand error">
       <Real unit="1/s" min="1e-03" max="1000000.0" start="293.57622145232006"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning: the target rate over the surface acceleration that 0.8 x the torque limit gives against the design load -->
+    <!-- Designed by ema::model::tuning: each of two stages; the shaped command's peak acceleration (target rate / (e x this)) is what 1/3 of the spare torque (torque limit less design load torque) gives the surface -->
     <ScalarVariable name="ctrl_command_filter_time" valueReference="1081" causality="parameter" variability="fixed" description="Time constant of the first-order filter after the command rate limiter (command shaping, outside the position loop)">
       <Real unit="s" min="1e-05" max="10" start="0.02725016338320604"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning: crossover for a 70 deg phase margin of the linearised position loop, at most a quarter of the surface/attachment mode -->
+    <!-- Designed by ema::model::tuning: crossover K_p/N for a 70 deg phase margin of the linearised position loop, at most 1/8 of the surface/attachment mode (binding for the rudder: 36.3 rad/s, phase margin 88.8 deg) -->
     <ScalarVariable name="ctrl_position_gain" valueReference="1053" causality="parameter" variability="fixed" description="Position loop gain: motor speed demand per rod position error (added to the speed feed-forward of the shaped command)">
       <Real unit="rad/(s.m)" min="0" max="1000000000000.0" start="68441.26512082903"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning: 1.04 x the motor speed of the target rate, at most 95 % of the electrically limited speed -->
+    <!-- Designed by ema::model::tuning: 1.02 x the motor speed of the target rate, at most 95 % of the electrically limited speed -->
     <ScalarVariable name="ctrl_speed_limit" valueReference="1054" causality="parameter" variability="fixed" description="Saturation of the motor speed demand at theta = 0 (scaled by b(theta)/b(0) over the stroke)">
       <Real unit="rad/s" min="0" max="100000.0" start="191.2729331918718"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning: J_eq x crossover (current-loop crossover / 10) -->
+    <!-- Designed by ema::model::tuning: drive-side inertia x surface/attachment mode (matched damper of that mode), at most J_eq x current-loop crossover / 10 -->
     <ScalarVariable name="ctrl_speed_gain" valueReference="1055" causality="parameter" variability="fixed" description="Speed PI proportional gain: torque demand per motor speed error">
       <Real unit="N.m.s/rad" min="0" max="1000000.0" start="0.41364688723266213"/>
     </ScalarVariable>
-    <!-- Designed by ema::model::tuning: PI zero at a fifth of the speed crossover -->
+    <!-- Designed by ema::model::tuning: PI zero at the speed crossover / 2.5 (phase margin 66.8 deg for the rudder) -->
     <ScalarVariable name="ctrl_speed_ki" valueReference="1082" causality="parameter" variability="fixed" description="Speed PI integral gain: torque demand rate per motor speed error">
-      <Real unit="N.m/rad" min="0" max="100000000.0" start="20.439840967095442"/>
+      <Real unit="N.m/rad" min="0" max="100000000.0" start="40.879681934190884"/>
     </ScalarVariable>
     <!-- Designed by ema::model::tuning: the speed-loop crossover -->
     <ScalarVariable name="ctrl_speed_antiwindup_gain" valueReference="1083" causality="parameter" variability="fixed" description="Back-calculation gain of the speed-loop anti-windup">

@@ -174,7 +174,7 @@ fn small_step(p: &Parameters, from: f64, amplitude: f64, load: f64) -> (StepFigu
         load: load / LOAD,
     };
     let t_step = 1.0;
-    let stop = 3.0;
+    let stop = 4.0;
     let run = simulate(
         p,
         |t| {

@@ -1,59 +1,72 @@
 //! Servo design from the actuator's parameters (not hand-tuned constants): the rules that
 //! set every gain of [`super::controller`], and the linearised loops they are checked on.
 //!
-//! The plant the loops are designed on (rigid drive train, friction and compliance left out):
-//! the winding L, R_20 + R_cd; the inertia of the whole drive referred to the motor
-//! `J_eq = J_m + J_g/N_g² + (M + I_s/b0²)/N²` (N = N_g/(l/2π) motor radians per rod metre,
-//! b0 = b(0)); the rod x = θ_m/N. Rules, and the margin each gives on that plant
-//! ([`Loops`] computes them; the tests check them and the simulated response):
+//! The plant the loops are designed on (friction left out): the winding L, R_20 + R_cd; the
+//! drive referred to the motor as two masses, the drive side J1 = J_m + J_g/N_g² + M/N² and
+//! the surface J2 = I_s/(b0·N)², coupled by the attachment in series with one nut flank
+//! (k/N², damping c/N²) — the lightly damped surface/attachment mode ω_s = b0·√(k/I_s) that a
+//! hinge-moment step, a break-away and the slew's start ring; J_eq = J1 + J2 (N = N_g/(l/2π)
+//! motor radians per rod metre, b0 = b(0)); the rod x = θ_m/N (on the drive side). Rules, and
+//! the margin each gives on that plant ([`Loops`] computes them; the unit tests check them
+//! there, `tests/servo.rs` on the simulated response over the qualification envelope):
 //! - **current loop**: PI with pole–zero cancellation of the winding, `K_p,i = L·ω_c`,
 //!   `K_i,i = (R_20 + R_cd)·ω_c`, ω_c = min(2π·1 kHz, 2π·f_sw/20); back-EMF feed-forward
 //!   K_T(Θ)·ω; back-calculation gain ω_c. Open loop ω_c/s: phase margin 90°, closed loop
-//!   first order, τ_c = 1/ω_c;
-//! - **speed loop**: PI, crossover ω_v = ω_c/[`SPEED_SEPARATION`] on J_eq, `K_v = J_eq·ω_v`,
-//!   integral zero a [`SPEED_ZERO_RATIO`]th of the crossover, `K_i,v = K_v·ω_v/5`;
-//!   back-calculation gain ω_v. Phase margin 90° − atan(ω_v τ_c) − atan(1/5) ≈ 73°
-//!   ([`SPEED_PHASE_MARGIN`] is the minimum the tests hold it to);
-//! - **position loop**: proportional on the rod position with the speed feed-forward of the
-//!   shaped command; crossover ω_p the largest for which the phase margin of
-//!   `L_p(s) = (K_p/N)·T_v(s)/s` (T_v the closed speed loop) is at least
-//!   [`POSITION_PHASE_MARGIN`] (70°: closed loop without a resonance peak, damping ≈ 0.7 or
-//!   more), but at most a quarter of the surface/attachment mode ω_s (the rod sensor sees
-//!   that lightly damped mode; a quarter keeps the loop's gain there below −12 dB);
-//!   `K_p = N·ω_p`;
-//! - **command shaping** (outside the loop): rate limit Ω_max = the target surface rate;
-//!   filter time τ_f = Ω_max/a_s with a_s the surface acceleration that [`ACCELERATION_SHARE`]
-//!   of the torque limit gives on J_eq against the design load (the shaped command never asks
-//!   more acceleration than the motor has, with a reserve for friction and the loops); the
-//!   rate limiter's linear range has bandwidth k_r = [`COMMAND_BANDWIDTH_RATIO`]/τ_f, so a
-//!   small step is commanded as a critically damped second order (no overshoot);
+//!   first order, τ_c = 1/ω_c; the current follows a saturated demand without overshoot;
+//! - **speed loop**: PI whose proportional gain makes the drive side a matched damper of the
+//!   surface mode, `K_v = J1·ω_s` (the impedance of J1 at ω_s: a stiffer loop clamps the
+//!   motor and leaves the mode its 5 % structural damping, a softer one lets it swing; measured
+//!   on the rudder with a faster command, 0.5× and 1.5× this gain ring the slew more), but at
+//!   most J_eq·ω_c/
+//!   [`SPEED_SEPARATION`]; crossover ω_v = K_v/J_eq; integral zero at ω_v/[`SPEED_ZERO_RATIO`],
+//!   `K_i,v = K_v·ω_v/2.5` (the integrator holds the load and the cold friction within a few
+//!   periods of the mode: the slew rate and the static position do not depend on load or
+//!   temperature); back-calculation gain ω_v. Phase margin ≥ [`SPEED_PHASE_MARGIN`] (60°;
+//!   rudder baseline 66.8° at 224 rad/s, no phase crossover);
+//! - **position loop**: proportional on the rod position plus the speed feed-forward of the
+//!   shaped command; crossover ω_p = K_p/N the largest for which the phase margin of
+//!   `L_p(s) = (K_p/N)·T_v(s)/s` (T_v the closed speed loop on the two-mass plant) is at least
+//!   [`POSITION_PHASE_MARGIN`] (70°: no resonance peak, damping ≥ 0.7), and at most
+//!   [`POSITION_MODE_FRACTION`] = 1/8 of ω_s (the rod sees the surface mode; the loop's gain
+//!   there stays below −18 dB); rudder baseline: the mode bound holds, ω_p = 36.3 rad/s,
+//!   phase margin 88.8°, gain margin 41.5 dB;
+//! - **command shaping** (outside the loop): rate limiter at the target surface rate Ω_max
+//!   (times the arm b(θ): uniform surface rate over the stroke), linear below it with
+//!   bandwidth k_r = [`COMMAND_BANDWIDTH_RATIO`]/τ_f; then two first-order stages τ_f
+//!   (critically damped: no overshoot, the acceleration starts and ends at zero). τ_f sets
+//!   the shaped command's peak acceleration Ω_max/(e·τ_f) to the surface acceleration that
+//!   [`ACCELERATION_SHARE`] (1/3) of the spare torque (torque limit less the design load
+//!   torque) gives on J_eq: two thirds stay with the loops to hold the command against the
+//!   cold friction (×45 at −55 °C) and to damp the surface mode while it accelerates (with
+//!   0.8 of it the baseline's large step peaked at 45 °/s against 40);
 //! - **speed-demand limit** (at θ = 0; the controller scales it with b(θ)/b(0)):
 //!   [`SPEED_LIMIT_MARGIN`] × the motor speed of the target rate (room for the position loop to
-//!   correct an error without exceeding the rate requirement), capped at 95 % of the
-//!   electrically limited speed `U_S/K_T` less the resistive drop at the design load torque;
+//!   correct an error, within the rate requirement), capped at 95 % of the electrically
+//!   limited speed `U_S/K_T` less the resistive drop at the design load torque, where the arm
+//!   is largest;
 //! - **torque limit**: [`TORQUE_LIMIT_FRACTION`] of the motor peak torque; the drive holds the
 //!   torque (not the current) at it, with K_T(Θ) from its motor sensor, and the current at
-//!   the data-sheet peak T_peak/K_T,20 where the magnets are hot.
+//!   the data-sheet peak T_peak/K_T,20 where the magnets are hot (+70 °C: 0.94 × T_peak).
 
 use super::actuator::Actuator;
 use super::variables::Parameters;
 use std::f64::consts::PI;
 
 /// Torque limit / motor peak torque: the reserve for the current loop's transient beyond a
-/// saturated demand (measured on the rudder designs: below 0.1 % with the back-EMF
-/// feed-forward, see the tests).
+/// saturated demand (measured on the rudder baseline over the envelope and in reversals:
+/// at most +0.13 % beyond the limit, at −55 °C; `tests/servo.rs`).
 pub const TORQUE_LIMIT_FRACTION: f64 = 0.995;
 /// Current-loop crossover / speed-loop crossover.
 pub const SPEED_SEPARATION: f64 = 10.0;
 /// Speed-loop crossover / PI zero.
-pub const SPEED_ZERO_RATIO: f64 = 5.0;
+pub const SPEED_ZERO_RATIO: f64 = 2.5;
 /// Smallest phase margin of the speed loop the rules give (degrees).
-pub const SPEED_PHASE_MARGIN: f64 = 70.0;
+pub const SPEED_PHASE_MARGIN: f64 = 60.0;
 /// Phase margin the position loop is designed to (degrees).
 pub const POSITION_PHASE_MARGIN: f64 = 70.0;
 /// Largest position crossover as a fraction of the surface/attachment mode.
 pub const POSITION_MODE_FRACTION: f64 = 0.125;
-/// Share of the torque limit the shaped command's acceleration may ask for.
+/// Share of the spare torque (limit less design load) the shaped command's acceleration asks.
 pub const ACCELERATION_SHARE: f64 = 1.0 / 3.0;
 /// k_r·τ_f: the rate limiter's linear bandwidth against the command filter.
 pub const COMMAND_BANDWIDTH_RATIO: f64 = 8.0;
@@ -289,47 +302,50 @@ impl Loops {
             .times(self.surface_per_motor(w))
     }
 
-    /// Margins of the open loop `l` (crossover searched on a log grid from 0.1 rad/s, then
-    /// refined by bisection).
+    /// Margins of the open loop `l`: crossings found on a log grid from 0.1 rad/s (1 % steps,
+    /// to 4.4e7 rad/s) along which the phase is unwrapped, then refined by bisection.
     pub fn margins(l: impl Fn(f64) -> Complex) -> Margins {
+        const N: usize = 2000;
         let grid = |k: usize| 0.1 * 1.01f64.powi(k as i32);
-        let n = 2000; // 0.1 rad/s … 4.4e7 rad/s
-        let crossing = |f: &dyn Fn(f64) -> f64| {
-            (0..n)
-                .find(|&k| f(grid(k)) > 0.0 && f(grid(k + 1)) <= 0.0)
-                .map(|k| {
-                    let (mut lo, mut hi) = (grid(k), grid(k + 1));
-                    for _ in 0..60 {
-                        let mid = (lo * hi).sqrt();
-                        if f(mid) > 0.0 { lo = mid } else { hi = mid }
-                    }
-                    lo
-                })
-        };
-        let crossover = crossing(&|w| l(w).norm().ln()).unwrap_or(f64::NAN);
-        // unwrapped phase along the grid (the loops here lag monotonically)
-        let phase = |w: f64| {
-            let mut prev = l(grid(0)).arg();
-            let mut acc = prev;
-            let mut k = 0;
-            while grid(k) < w {
-                k += 1;
-                let next = l(grid(k).min(w)).arg();
-                let mut d = next - prev;
-                while d > PI {
-                    d -= 2.0 * PI
-                }
-                while d < -PI {
-                    d += 2.0 * PI
-                }
-                acc += d;
-                prev = next;
+        let wrap = |mut d: f64| {
+            while d > PI {
+                d -= 2.0 * PI
             }
-            acc
+            while d <= -PI {
+                d += 2.0 * PI
+            }
+            d
         };
-        let phase_margin = 180.0 + phase(crossover).to_degrees();
-        let gain_margin_db = crossing(&|w| phase(w) + PI)
-            .map(|w| -20.0 * l(w).norm().log10())
+        let values: Vec<Complex> = (0..=N).map(|k| l(grid(k))).collect();
+        let mut phase = Vec::with_capacity(N + 1);
+        phase.push(values[0].arg());
+        for k in 1..=N {
+            phase.push(phase[k - 1] + wrap(values[k].arg() - values[k - 1].arg()));
+        }
+        // the unwrapped phase at w in [grid(k), grid(k + 1)]
+        let phase_near = |w: f64, k: usize| phase[k] + wrap(l(w).arg() - values[k].arg());
+        let bisect = |k: usize, f: &dyn Fn(f64) -> f64| {
+            let (mut lo, mut hi) = (grid(k), grid(k + 1));
+            for _ in 0..60 {
+                let mid = (lo * hi).sqrt();
+                if f(mid) > 0.0 { lo = mid } else { hi = mid }
+            }
+            lo
+        };
+        let (crossover, phase_margin) =
+            match (0..N).find(|&k| values[k].norm() > 1.0 && values[k + 1].norm() <= 1.0) {
+                Some(k) => {
+                    let w = bisect(k, &|w| l(w).norm().ln());
+                    (w, 180.0 + phase_near(w, k).to_degrees())
+                }
+                None => (f64::NAN, f64::NAN),
+            };
+        let gain_margin_db = (0..N)
+            .find(|&k| phase[k] > -PI && phase[k + 1] <= -PI)
+            .map(|k| {
+                let w = bisect(k, &|w| phase_near(w, k) + PI);
+                -20.0 * l(w).norm().log10()
+            })
             .unwrap_or(f64::INFINITY);
         Margins {
             crossover,
