@@ -96,8 +96,13 @@ fn an_impossible_hinge_moment_is_infeasible_with_the_binding_constraint() {
 #[test]
 fn a_design_that_fails_a_requirement_exits_3_and_says_which_and_by_how_much() {
     let d = temp("verify-fail");
-    // the sizing does not design for overshoot; 0.1 % is beyond the controller's reach
-    let case = case_with(&d, "overshoot = \"10 %\"", "overshoot = \"0.1 %\"");
+    // the sizing does not design for the steady-state error, which the hinge moment's elastic
+    // deflection of the attachment sets (about 0.2 % of the step): 0.1 % is beyond reach
+    let case = case_with(
+        &d,
+        "steady_state_error = \"1 %\"",
+        "steady_state_error = \"0.1 %\"",
+    );
     let o = ema_size(&[
         "size",
         case.to_str().unwrap(),
@@ -109,7 +114,7 @@ fn a_design_that_fails_a_requirement_exits_3_and_says_which_and_by_how_much() {
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(
-        e.contains("fails verification") && e.contains("overshoot") && e.contains('%'),
+        e.contains("fails verification") && e.contains("steady-state error") && e.contains('%'),
         "{e}"
     );
     // the reports are still written, marking the failure

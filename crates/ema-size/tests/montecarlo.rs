@@ -200,8 +200,9 @@ fn samples_depend_on_seed_and_index_only() {
 
 #[test]
 fn the_study_finds_what_the_physics_says() {
-    // screw friction slows the slew: its factor is the strongest (negative) influence on the
-    // 15-85 % average-rate margin, and a stiffer attachment lowers the steady-state error
+    // the slew does not depend on the friction (the speed loop's integrator holds it), and a
+    // stiffer attachment lowers the steady-state error (the surface's elastic deflection under
+    // the hinge moment, outside the rod's position loop)
     let t = Target::baseline();
     let rows = montecarlo::run(&t, 300, 1, 0, false, no_stop()).unwrap();
     let a = analyse(&rows);
@@ -217,18 +218,17 @@ fn the_study_finds_what_the_physics_says() {
             .1
             .unwrap()
     };
-    assert!(rho("15-85 % average rate", "screw_friction") < -0.7);
-    let strongest = a
-        .modes
-        .iter()
-        .find(|m| m.name == "15-85 % average rate")
-        .unwrap()
-        .sensitivity
-        .iter()
-        .max_by(|x, y| x.1.unwrap().abs().total_cmp(&y.1.unwrap().abs()))
-        .unwrap()
-        .0;
-    assert_eq!(strongest, "screw_friction");
+    // the speed loop's integrator holds the friction: no friction factor governs the slew
+    // (a proportional speed loop gave ρ = −0.82 for the screw friction)
+    for key in [
+        "gear_friction",
+        "screw_friction",
+        "screw_viscous_friction",
+        "seal_friction",
+    ] {
+        let r = rho("15-85 % average rate", key);
+        assert!(r.abs() < 0.3, "average rate against {key}: ρ = {r}");
+    }
     assert!(rho("steady-state error", "attachment_stiffness") > 0.7);
     // the yield and its interval agree with the counts
     let passing = rows

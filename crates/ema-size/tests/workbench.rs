@@ -454,10 +454,12 @@ fn a_stop_flag_ends_the_sweep_and_keeps_the_finished_rows() {
 }
 
 #[test]
-fn sweeps_show_the_trends_physics_demands() {
+fn sweeps_show_what_the_servo_holds_and_what_it_costs() {
     let t = baseline();
     let never = AtomicBool::new(false);
-    // colder: more viscous and seal friction → not faster; the slowest at −55 °C
+    // colder: more viscous and seal friction, which the speed loop's integrator holds: the
+    // slew and the settling do not change from −55 °C to +70 °C (within 0.5 %), while the
+    // motor torque it takes rises in the cold (the grease law: ×45 at −55 °C)
     let spec = SweepSpec {
         temperature: Some(Range {
             from: 218.15,
@@ -473,22 +475,24 @@ fn sweeps_show_the_trends_physics_demands() {
             .map(|row| figure(row.summary.as_ref().unwrap(), name))
             .collect()
     };
-    let (settle, rate) = (
+    let (settle, rate, torque) = (
         fig(&r, "settling time (2 %)"),
         fig(&r, "15-85 % average rate"),
+        fig(&r, "peak motor_torque vs motor peak torque"),
     );
-    // −55, −13, +28, +70 °C: the grease law makes −55 °C the slowest by far; at the warm end
-    // the magnets' weaker K_T (−6 % at +70 °C) and the hotter winding outweigh the thinner
-    // grease, so +70 °C is a little slower than +28 °C
-    for k in 1..settle.len() {
-        assert!(
-            settle[0] > settle[k] && rate[0] < rate[k],
-            "−55 °C is the slowest: settling {settle:?}, average rate {rate:?}"
-        );
-    }
+    let spread = |v: &[f64]| {
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
+        hi / lo - 1.0
+    };
     assert!(
-        settle[3] >= settle[2] && rate[3] < rate[2],
-        "+70 °C is not faster than +28 °C: {settle:?} {rate:?}"
+        spread(&settle) < 0.005 && spread(&rate) < 0.005,
+        "settling {settle:?}, average rate {rate:?} against temperature"
+    );
+    assert!(
+        torque[0] > torque[2] && torque[0] > torque[3],
+        "the cold takes more torque: {torque:?}"
     );
 
     // lower voltage: never faster, and slower once the back-EMF limits the speed
@@ -507,7 +511,7 @@ fn sweeps_show_the_trends_physics_demands() {
     );
     for k in 1..rate.len() {
         assert!(
-            rate[k - 1] <= rate[k] * (1.0 + 1e-9) && settle[k - 1] >= settle[k],
+            rate[k - 1] <= rate[k] * (1.0 + 1e-9) && settle[k - 1] >= settle[k] * (1.0 - 1e-9),
             "settling {settle:?}, average rate {rate:?}"
         );
     }
@@ -516,7 +520,7 @@ fn sweeps_show_the_trends_physics_demands() {
         "90 V is markedly slower than 270 V: {rate:?}"
     );
 
-    // more load: a lower average rate
+    // more load: the same slew (the integrator holds the load), more torque
     let spec = SweepSpec {
         load_fraction: Some(Range {
             from: 0.0,
@@ -527,9 +531,11 @@ fn sweeps_show_the_trends_physics_demands() {
     };
     let r = sweep::run(&t, &sweep::conditions(&spec).unwrap(), 0, false, &never);
     let rate = fig(&r, "15-85 % average rate");
+    let torque = fig(&r, "peak motor_torque vs motor peak torque");
+    assert!(spread(&rate) < 0.005, "average rate against load: {rate:?}");
     assert!(
-        rate[0] > rate[1] && rate[1] > rate[2],
-        "average rate against load: {rate:?}"
+        torque[0] < torque[1] && torque[1] < torque[2],
+        "peak motor torque against load: {torque:?}"
     );
 }
 

@@ -252,7 +252,18 @@ pub fn wilson(k: usize, n: usize, z: f64) -> (f64, f64) {
     let z2 = z * z;
     let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
     let half = z / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
-    ((centre - half).max(0.0), (centre + half).min(1.0))
+    // at k = 0 and k = n the ends are exactly 0 and 1 (centre ∓ half rounds to either side)
+    let lo = if k == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if k as f64 == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
+    (lo, hi)
 }
 
 /// Ranks 1..n, ties given their average rank.
@@ -752,6 +763,9 @@ mod tests {
         let (lo, hi) = wilson(50, 50, Z95);
         assert_eq!(hi, 1.0);
         assert!((lo - 0.9287).abs() < 1e-4, "{lo}");
+        // at 300 of 300 the formula rounds just below 1
+        assert_eq!(wilson(300, 300, Z95).1, 1.0);
+        assert_eq!(wilson(0, 300, Z95).0, 0.0);
     }
 
     #[test]
