@@ -164,12 +164,18 @@ fn the_large_step_meets_every_requirement_in_every_corner_of_the_envelope() {
     assert!(bad.is_empty(), "failing corners:\n{}", bad.join("\n"));
 }
 
-/// A small step of `amplitude` from `from` (reached first and held 1 s), at 20 °C, 270 V with
-/// hinge moment `load`: the §6.1 figures of the small step and the peak-to-peak of θ over its
-/// last second (a limit cycle).
-fn small_step(p: &Parameters, from: f64, amplitude: f64, load: f64) -> (StepFigures, f64) {
+/// A small step of `amplitude` from `from` (reached first and held 1 s), at `celsius`, 270 V
+/// with hinge moment `load`: the §6.1 figures of the small step (3 s after it) and the peak-to-peak
+/// of θ over the last second (a limit cycle).
+fn small_step(
+    p: &Parameters,
+    celsius: f64,
+    from: f64,
+    amplitude: f64,
+    load: f64,
+) -> (StepFigures, f64) {
     let c = Corner {
-        celsius: 20.0,
+        celsius,
         volts: 270.0,
         load: load / LOAD,
     };
@@ -210,24 +216,26 @@ fn small_step(p: &Parameters, from: f64, amplitude: f64, load: f64) -> (StepFigu
 fn small_steps_overshoot_less_than_10_percent_without_a_limit_cycle() {
     let p = Parameters::default();
     let mut cases = Vec::new();
-    for from in [0.0, 15.0] {
-        for a in [0.5, 2.0, -0.5, -2.0] {
-            for load in [0.0, LOAD] {
-                cases.push((from, a, load));
+    for celsius in TEMPERATURES {
+        for from in [0.0, 15.0] {
+            for a in [0.5, 2.0, -0.5, -2.0] {
+                for load in [0.0, LOAD] {
+                    cases.push((celsius, from, a, load));
+                }
             }
         }
     }
-    let rows = parallel(&cases, |&(from, a, load)| {
-        small_step(&p, f64::to_radians(from), f64::to_radians(a), load)
+    let rows = parallel(&cases, |&(celsius, from, a, load)| {
+        small_step(&p, celsius, f64::to_radians(from), f64::to_radians(a), load)
     });
     eprintln!(
-        "| from (°) | step (°) | load (N.m) | overshoot (%) | settling (s) | ss error (%) | limit cycle p-p (°) |"
+        "| T (°C) | from (°) | step (°) | load (N.m) | overshoot (%) | settling (s) | ss error (%) | limit cycle p-p (°) |"
     );
-    eprintln!("|---|---|---|---|---|---|---|");
+    eprintln!("|---|---|---|---|---|---|---|---|");
     let mut bad = Vec::new();
-    for ((from, a, load), (f, pp)) in cases.iter().zip(&rows) {
+    for ((celsius, from, a, load), (f, pp)) in cases.iter().zip(&rows) {
         eprintln!(
-            "| {from} | {a:+} | {load} | {:.2} | {:.3} | {:.3} | {:.5} |",
+            "| {celsius} | {from} | {a:+} | {load} | {:.2} | {:.3} | {:.3} | {:.5} |",
             100.0 * f.overshoot,
             f.settling_time,
             100.0 * f.steady_state_error,
@@ -235,7 +243,7 @@ fn small_steps_overshoot_less_than_10_percent_without_a_limit_cycle() {
         );
         if f.overshoot >= 0.10 || pp.to_degrees() / 2.0 > 0.02 {
             bad.push(format!(
-                "from {from}° step {a}° load {load}: overshoot {:.1} %, limit cycle {:.4}° p-p",
+                "{celsius} °C from {from}° step {a}° load {load}: overshoot {:.1} %, limit cycle {:.4}° p-p",
                 100.0 * f.overshoot,
                 pp.to_degrees()
             ));
@@ -391,51 +399,4 @@ fn the_baseline_gains_are_the_tuning_rules_applied_to_the_baseline() {
         designed, p,
         "modelDescription/EMA.xml gains differ from tuning::design"
     );
-}
-
-#[test]
-#[ignore]
-fn dump() {
-    let mut p = Parameters::default();
-    if let Ok(set) = std::env::var("SET") {
-        for kv in set.split(',') {
-            let (k, v) = kv.split_once('=').unwrap();
-            let var = ema::model::variables::by_name(k).unwrap();
-            p.set_real(var.vr, v.parse().unwrap());
-        }
-    }
-    let c = Corner {
-        celsius: std::env::var("C")
-            .map(|s| s.parse().unwrap())
-            .unwrap_or(20.0),
-        volts: 270.0,
-        load: std::env::var("L")
-            .map(|s| s.parse().unwrap())
-            .unwrap_or(1.0),
-    };
-    let th: f64 = std::env::var("TH")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(30.0);
-    let run = simulate(&p, |_| inputs(th.to_radians(), &c), 1.5, 1e-3);
-    let every: usize = std::env::var("EVERY")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(10);
-    println!("maxrate {:.2}", run.max_abs(|o| o.theta_dot).to_degrees());
-    for (k, (t, o)) in run.time.iter().zip(&run.out).enumerate() {
-        if k % every == 0
-            || k < std::env::var("FIRST")
-                .map(|s| s.parse().unwrap())
-                .unwrap_or(30)
-        {
-            println!(
-                "{t:.3} th {:.4} rate {:.2} tm {:.2} i {:.2} wm {:.1} rod {:.6}",
-                o.theta.to_degrees(),
-                o.theta_dot.to_degrees(),
-                o.motor_torque,
-                o.motor_current,
-                o.motor_speed,
-                o.rod_position
-            );
-        }
-    }
 }
