@@ -216,11 +216,12 @@ def at_times(result, times, column: str = "theta", tol: float = 1e-9) -> np.ndar
 @dataclass
 class StepFigures:
     command: float  # final commanded value, rad
-    settling_time: float  # s after the step, 2 % band of the command; inf if never settled
-    overshoot_pct: float  # (peak - command) / command * 100, >= 0
-    steady_state_error_pct: float  # |final - command| / |command| * 100
+    final_value: float  # y_ss: mean of theta over the last 50 ms, rad
+    settling_time: float  # s after the step, 2 % band around y_ss; inf if never settled
+    overshoot_pct: float  # (peak - y_ss) / |y_ss - theta0| * 100, >= 0
+    steady_state_error_pct: float  # |command - y_ss| / |command - theta0| * 100
     max_rate_deg_s: float  # max |d theta / dt|, deg/s
-    avg_rate_15_85_deg_s: float  # 0.7 * |command| / (t85 - t15), deg/s
+    avg_rate_15_85_deg_s: float  # 0.7 * |y_ss - theta0| / (t85 - t15), deg/s
     t15: float
     t85: float
     t90: float
@@ -245,11 +246,27 @@ def _first_crossing(t, y, level):
     return float(t[j - 1] + frac * (t[j] - t[j - 1]))
 
 
+FINAL_WINDOW = 0.05  # s: the steady-state value is the mean of theta over the run's last 50 ms
+
+
+def _final_value(t, theta):
+    """Time-weighted mean of theta over the last FINAL_WINDOW of the run (trapezoids, theta
+    interpolated at the window's start), as crates/step-response does."""
+    start = t[-1] - FINAL_WINDOW
+    k = int(np.searchsorted(t, start, side="right")) - 1  # last sample at or before the start
+    y0 = theta[k] + (theta[k + 1] - theta[k]) * (start - t[k]) / (t[k + 1] - t[k])
+    ts = np.concatenate(([start], t[k + 1:]))
+    ys = np.concatenate(([y0], theta[k + 1:]))
+    return float(np.sum(0.5 * (ys[1:] + ys[:-1]) * np.diff(ts)) / FINAL_WINDOW)
+
+
 def step_figures(t, theta, command: float, theta_dot=None, t_step: float = 0.0,
                  band: float = 0.02) -> StepFigures:
     """Step-response figures of ``theta(t)`` for a step of the command to ``command`` at
-    ``t_step`` (the response starts from 0). Rates come from ``theta_dot`` when given, else
-    from finite differences of ``theta``; they are reported in deg/s.
+    ``t_step``, by ema-brief §6.1 (the implementation of crates/step-response): theta0 is theta
+    at the step, y_ss the mean over the last 50 ms; the settling band, the overshoot and the
+    15/85/90 % levels are relative to y_ss - theta0. Rates come from ``theta_dot`` when given,
+    else from finite differences of ``theta``; they are reported in deg/s.
     """
     t = np.asarray(t, dtype=float)
     theta = np.asarray(theta, dtype=float)
@@ -259,7 +276,10 @@ def step_figures(t, theta, command: float, theta_dot=None, t_step: float = 0.0,
         rate = np.gradient(theta, t)
     else:
         rate = np.asarray(theta_dot, dtype=float)[keep]
-    y = theta / command  # normalised response, 1 = command
+    theta0 = float(theta[0])
+    y_ss = _final_value(t, theta)
+    step = y_ss - theta0
+    y = (theta - theta0) / step  # normalised response, 1 = final value
     err = np.abs(y - 1.0)
     outside = np.nonzero(err > band)[0]
     if len(outside) == 0:
@@ -273,12 +293,13 @@ def step_figures(t, theta, command: float, theta_dot=None, t_step: float = 0.0,
     t15 = _first_crossing(t, y, 0.15)
     t85 = _first_crossing(t, y, 0.85)
     t90 = _first_crossing(t, y, 0.90)
-    avg = 0.70 * abs(command) / (t85 - t15) / DEG if math.isfinite(t85) else 0.0
+    avg = 0.70 * abs(step) / (t85 - t15) / DEG if math.isfinite(t85) and t85 > t15 else 0.0
     return StepFigures(
         command=command,
+        final_value=y_ss,
         settling_time=settling,
         overshoot_pct=max(0.0, float(np.max(y)) - 1.0) * 100.0,
-        steady_state_error_pct=float(err[-1]) * 100.0,
+        steady_state_error_pct=abs(command - y_ss) / abs(command - theta0) * 100.0,
         max_rate_deg_s=float(np.max(np.abs(rate))) / DEG,
         avg_rate_15_85_deg_s=avg,
         t15=t15 - t_step,

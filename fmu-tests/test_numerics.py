@@ -60,11 +60,17 @@ def solver_step_runs(fmu_dir, md, variables, case_run):
     assert v.start is not None
     h = float(v.start)
     half = simulate(fmu_dir, md, inputs=case_study_input(), start_values={"solver_step": h / 2})
-    return h, case_run, half
+    tol = float(variables["solver_tolerance"].start)
+    # the solver refines a substep whose energy-balance error exceeds solver_tolerance, so the
+    # residual is bounded by that tolerance: it tightens with the step and the tolerance together
+    # (as model_case.rs::energy_balance_closes_and_tightens_with_the_step)
+    fine = simulate(fmu_dir, md, inputs=case_study_input(),
+                    start_values={"solver_step": h / 2, "solver_tolerance": tol / 100})
+    return h, case_run, half, fine
 
 
 def test_internal_step_convergence(solver_step_runs):
-    h, full, half = solver_step_runs
+    h, full, half, _ = solver_step_runs
     d = float(np.max(np.abs(full["theta"] - half["theta"])))
     print(f"solver_step {h:g} s -> {h / 2:g} s: max |dtheta| = {d:.3e} rad")
     assert np.all(np.isfinite(half["theta"]))
@@ -72,16 +78,17 @@ def test_internal_step_convergence(solver_step_runs):
 
 
 def test_energy_residual_shrinks_with_solver_step(solver_step_runs):
-    h, full, half = solver_step_runs
+    h, full, _, fine = solver_step_runs
     r_full = float(np.max(np.abs(full["energy_residual"])))
-    r_half = float(np.max(np.abs(half["energy_residual"])))
+    r_fine = float(np.max(np.abs(fine["energy_residual"])))
     print(f"max |energy_residual|: solver_step {h:g} s -> {r_full:.3e} J, "
-          f"{h / 2:g} s -> {r_half:.3e} J (ratio {r_half / r_full if r_full else float('nan'):.3f})")
-    assert r_half < r_full
+          f"{h / 2:g} s with solver_tolerance / 100 -> {r_fine:.3e} J "
+          f"(ratio {r_fine / r_full if r_full else float('nan'):.3f})")
+    assert r_fine < 0.5 * r_full
 
 
 def test_solver_step_changes_the_integration(solver_step_runs):
     """Guard for the two tests above: solver_step must really be used (halving it changes
     the trajectory at all), else 'convergence' would be vacuous."""
-    _, full, half = solver_step_runs
+    _, full, half, _ = solver_step_runs
     assert not np.array_equal(full["theta"], half["theta"])

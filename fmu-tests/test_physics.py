@@ -58,15 +58,20 @@ def test_noback_holds_the_load(fmu_dir, md, variables):
     _assert_held(r, "no-back on, brake released, drive off")
 
 
-def test_cold_actuator_is_slower(fmu_dir, md):
+def test_cold_actuator_takes_more_torque_for_the_same_slew(fmu_dir, md):
+    """At -55 degC the grease drags x45 (README, Physics); the speed loop's integrator holds
+    it: the slew is the same as warm (within 0.5 %), the motor works harder for it."""
     warm = simulate(fmu_dir, md, inputs=case_study_input(), start_values={"temperature": 293.15})
     cold = simulate(fmu_dir, md, inputs=case_study_input(), start_values={"temperature": 218.15})
     fw = step_figures(warm["time"], warm["theta"], CASE_THETA_REF, warm["theta_dot"])
     fc = step_figures(cold["time"], cold["theta"], CASE_THETA_REF, cold["theta_dot"])
     print(f"293.15 K: {fw}\n218.15 K: {fc}")
     assert math.isfinite(fw.t90), "the warm actuator never reaches 90 % of 30 deg"
-    assert fc.t90 > fw.t90 * 1.01, "-55 degC must take visibly longer to reach 90 % of 30 deg"
-    assert fc.avg_rate_15_85_deg_s < fw.avg_rate_15_85_deg_s * 0.99
+    assert fc.t90 == pytest.approx(fw.t90, rel=5e-3)
+    assert fc.avg_rate_15_85_deg_s == pytest.approx(fw.avg_rate_15_85_deg_s, rel=5e-3)
+    # the same motion, with more friction: more supplied energy and more motor torque
+    assert cold["energy_supplied"][-1] > 1.05 * warm["energy_supplied"][-1]
+    assert np.mean(np.abs(cold["motor_torque"])) > 1.05 * np.mean(np.abs(warm["motor_torque"]))
 
 
 @pytest.fixture(scope="module")
