@@ -417,7 +417,7 @@
       <Real unit="1/s" min="1e-03" max="1000000.0" start="293.57622145232006"/>
     </ScalarVariable>
     <!-- Designed by ema::model::tuning: each of two stages; the shaped command's peak acceleration (target rate / (e x this)) is what 1/3 of the spare torque (torque limit less design load torque) gives the surface -->
-    <ScalarVariable name="ctrl_command_filter_time" valueReference="1081" causality="parameter" variability="fixed" description="Time constant of the first-order filter after the command rate limiter (command shaping, outside the position loop)">
+    <ScalarVariable name="ctrl_command_filter_time" valueReference="1081" causality="parameter" variability="fixed" description="Time constant of each of the two first-order stages of the filter after the command rate limiter (command shaping, outside the position loop)">
       <Real unit="s" min="1e-05" max="10" start="0.02725016338320604"/>
     </ScalarVariable>
     <!-- Designed by ema::model::tuning: crossover K_p/N for a 70 deg phase margin of the linearised position loop, at most 1/8 of the surface/attachment mode (binding for the rudder: 36.3 rad/s, phase margin 88.8 deg) -->

@@ -115,13 +115,17 @@ fn outputs_do_not_depend_on_the_communication_step() {
     let fine = case(&p, 1e-4);
     let mid = case(&p, 1e-3);
     let coarse = case(&p, 1e-2);
+    let (mut d_mid, mut d_fine) = (0.0f64, 0.0f64);
     for (k, t) in coarse.time.iter().enumerate() {
         let th = coarse.outputs[k].theta;
         let th_mid = mid.outputs[k * 10].theta;
         let th_fine = fine.outputs[k * 100].theta;
+        d_mid = d_mid.max((th - th_mid).abs());
+        d_fine = d_fine.max((th - th_fine).abs());
         assert!(
             (th - th_mid).abs() < 1e-4 && (th - th_fine).abs() < 1e-4,
             "t = {t}: {th} {th_mid} {th_fine}"
         );
     }
+    eprintln!("max |dtheta|: 1e-2 vs 1e-3 s {d_mid:e} rad, vs 1e-4 s {d_fine:e} rad");
 }
