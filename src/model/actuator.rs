@@ -402,27 +402,8 @@ impl Actuator {
         // θ̂ = θ_s + (x_n − L(θ_s) + L0)/b(θ_s), so b(θ̂) = b(θ_s) to first order in the
         // attachment deflection, below 1e-6 relative)
         let switching = d.bridge == Bridge::Switching;
-        let cmd = self.controller.command(
-            &States {
-                current_integrator: x[INTEGRATOR],
-                limited_demand: x[LIMITED_DEMAND],
-                filtered_demand: x[FILTERED_DEMAND],
-                shaped_demand: x[SHAPED_DEMAND],
-                speed_integrator: x[SPEED_INTEGRATOR],
-            },
-            &Measured {
-                rod_demand: d.rod_demand,
-                rod_position: x_n,
-                arm,
-                arm_ratio: arm * self.inv_arm_at_zero,
-                motor_speed: omega_m,
-                current: i,
-                supply_voltage: d.supply_voltage,
-                inv_supply_voltage: d.inv_supply_voltage,
-                limits: d.limits,
-                enabled: switching,
-            },
-        );
+        let (states, measured) = controller_io(x, d, arm * self.inv_arm_at_zero, arm, switching);
+        let cmd = self.controller.command(&states, &measured);
         let series_resistance = d.winding_resistance + self.pde.conduction_resistance;
         let kt = d.torque_constant;
         let terminal_voltage = match d.bridge {
@@ -562,8 +543,17 @@ impl Actuator {
             duty,
             supply_current: bus.supply_current,
             supply_power: bus.supply_power,
-            saturated: switching && cmd.saturated,
         }
+    }
+
+    /// A controller limit is active at state `x` under drive `d` (command rate, speed demand,
+    /// torque demand or bridge voltage): the response is not small-signal there. False with
+    /// the drive off.
+    pub fn controller_saturated(&self, x: &State, d: &Drive) -> bool {
+        let arm = self.rlc.length_and_arm(x[ix::SURFACE_ANGLE]).1;
+        let switching = d.bridge == Bridge::Switching;
+        let (states, measured) = controller_io(x, d, arm * self.inv_arm_at_zero, arm, switching);
+        switching && self.controller.saturated(&states, &measured)
     }
 
     /// Energy stored in all I- and C-elements at state `x` (J).
@@ -591,6 +581,40 @@ impl Actuator {
     pub fn dissipated_energy(x: &State) -> f64 {
         x[ix::LOSSES..].iter().sum()
     }
+}
+
+/// The controller's states and measurements at state `x` under drive `d`, the arm `arm`
+/// (and `arm_ratio` = b(θ)/b(0)) at the surface angle.
+#[inline(always)]
+fn controller_io(
+    x: &State,
+    d: &Drive,
+    arm_ratio: f64,
+    arm: f64,
+    enabled: bool,
+) -> (States, Measured) {
+    use ix::*;
+    (
+        States {
+            current_integrator: x[INTEGRATOR],
+            limited_demand: x[LIMITED_DEMAND],
+            filtered_demand: x[FILTERED_DEMAND],
+            shaped_demand: x[SHAPED_DEMAND],
+            speed_integrator: x[SPEED_INTEGRATOR],
+        },
+        Measured {
+            rod_demand: d.rod_demand,
+            rod_position: x[ROD_POSITION],
+            arm,
+            arm_ratio,
+            motor_speed: x[MOTOR_SPEED],
+            current: x[CURRENT],
+            supply_voltage: d.supply_voltage,
+            inv_supply_voltage: d.inv_supply_voltage,
+            limits: d.limits,
+            enabled,
+        },
+    )
 }
 
 /// What stays constant over a communication step.
@@ -635,6 +659,4 @@ pub struct Flows {
     pub duty: f64,
     pub supply_current: f64,
     pub supply_power: f64,
-    /// A controller limit is active (speed demand, torque demand or bridge voltage).
-    pub saturated: bool,
 }

@@ -124,9 +124,6 @@ pub struct Command {
     pub duty: f64,
     /// Rates of the states (V/s, m/s, m/s, m/s, N·m/s).
     pub rates: States,
-    /// A limit is active: command rate, speed demand, torque demand or bridge voltage
-    /// saturated (the response is not small-signal).
-    pub saturated: bool,
 }
 
 impl Controller {
@@ -156,13 +153,11 @@ impl Controller {
                     shaped_demand: k_r * (m.rod_position - s.shaped_demand),
                     speed_integrator: -self.speed_antiwindup_gain * s.speed_integrator,
                 },
-                saturated: false,
             };
         }
         // command shaping
         let rod_rate_limit = self.rate_limit * m.arm;
-        let limited_unlimited = k_r * (m.rod_demand - s.limited_demand);
-        let limited_rate = saturate(limited_unlimited, rod_rate_limit);
+        let limited_rate = saturate(k_r * (m.rod_demand - s.limited_demand), rod_rate_limit);
         let filtered_rate = (s.limited_demand - s.filtered_demand) * self.inv_command_filter_time;
         let shaped_rate = (s.filtered_demand - s.shaped_demand) * self.inv_command_filter_time;
         // position loop with speed feed-forward
@@ -197,11 +192,29 @@ impl Controller {
                 speed_integrator: self.speed_ki * speed_error
                     + self.speed_antiwindup_gain * (torque_demand - torque_unlimited),
             },
-            saturated: limited_unlimited.abs() >= rod_rate_limit
-                || speed_unlimited.abs() >= speed_max
-                || torque_unlimited.abs() >= m.limits.torque_limit
-                || v_demand.abs() >= m.supply_voltage,
         }
+    }
+
+    /// A limit is active for the states `s` and measurements `m`: the command rate, the speed
+    /// demand, the torque demand or the bridge voltage (the demands of [`Controller::command`]
+    /// before their limits; a slow path, off the solver's).
+    pub fn saturated(&self, s: &States, m: &Measured) -> bool {
+        let command_rate = self.command_bandwidth * (m.rod_demand - s.limited_demand);
+        let shaped_rate = (s.filtered_demand - s.shaped_demand) * self.inv_command_filter_time;
+        let speed = self.feedforward_ratio * shaped_rate
+            + self.position_gain * (s.shaped_demand - m.rod_position);
+        let speed_max = self.speed_limit * m.arm_ratio;
+        let torque =
+            self.speed_gain * (saturate(speed, speed_max) - m.motor_speed) + s.speed_integrator;
+        let error =
+            saturate(torque, m.limits.torque_limit) * m.limits.inv_torque_constant - m.current;
+        let voltage = self.current_kp * error
+            + s.current_integrator
+            + m.limits.torque_constant * m.motor_speed;
+        command_rate.abs() >= self.rate_limit * m.arm
+            || speed.abs() >= speed_max
+            || torque.abs() >= m.limits.torque_limit
+            || voltage.abs() >= m.supply_voltage
     }
 }
 
@@ -273,7 +286,7 @@ mod tests {
         };
         let c = C.command(&s, &measured(0.8));
         assert_eq!(c.rates.speed_integrator, 0.0);
-        assert!(!c.saturated);
+        assert!(!C.saturated(&s, &measured(0.8)));
         // a huge speed error saturates the torque: the integrator is pulled back to the limit
         let s = States {
             speed_integrator: 40.0,
@@ -281,7 +294,7 @@ mod tests {
             ..States::default()
         };
         let c = C.command(&s, &measured(0.8));
-        assert!(c.saturated);
+        assert!(C.saturated(&s, &measured(0.8)));
         assert!(c.rates.speed_integrator < 0.0);
     }
 
@@ -305,7 +318,7 @@ mod tests {
         };
         let c = C.command(&s, &m);
         assert!((c.duty - 35.0 / 270.0).abs() < 1e-12, "{}", c.duty);
-        assert!(c.saturated);
+        assert!(C.saturated(&s, &m));
     }
 
     #[test]

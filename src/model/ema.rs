@@ -95,7 +95,7 @@ impl EmaModel {
     /// response is not small-signal. False before initialisation.
     pub fn controller_saturated(&self) -> bool {
         match (&self.actuator, &self.drive) {
-            (Some(a), Some(d)) => a.evaluate(&self.state, d).1.saturated,
+            (Some(a), Some(d)) => a.controller_saturated(&self.state, d),
             _ => false,
         }
     }

@@ -108,22 +108,52 @@ pub const BALANCE_TOLERANCE: f64 = 1e-4;
 #[inline]
 pub fn rk4_step(a: &Actuator, d: &Drive, p: &Point, h: f64, g: &Expansion) -> State {
     let mut out = p.x;
-    rk4_into(a, d, p, h, g, &mut out);
+    rk4_into(a, d, p, h, g, &mut out, &mut Stages::new(&p.x));
     out
 }
 
-/// [`rk4_step`] written into `out`.
+/// The stage state and the derivatives of RK4's stages 2–4: buffers a run of substeps shares
+/// (every entry the stages read is written first: the dynamic states of `stage` by
+/// [`axpy_into`], every derivative by the evaluation), so a substep neither zeroes nor copies
+/// them.
+struct Stages {
+    stage: State,
+    k2: State,
+    k3: State,
+    k4: State,
+}
+
+impl Stages {
+    /// Buffers whose stage starts as `x` (its energy entries are never read).
+    fn new(x: &State) -> Self {
+        Stages {
+            stage: *x,
+            k2: [0.0; N_STATE],
+            k3: [0.0; N_STATE],
+            k4: [0.0; N_STATE],
+        }
+    }
+}
+
+/// [`rk4_step`] written into `out`, with the stage buffers `b`.
 #[inline]
-fn rk4_into(a: &Actuator, d: &Drive, p: &Point, h: f64, g: &Expansion, out: &mut State) {
+fn rk4_into(
+    a: &Actuator,
+    d: &Drive,
+    p: &Point,
+    h: f64,
+    g: &Expansion,
+    out: &mut State,
+    b: &mut Stages,
+) {
     let (x, k1) = (&p.x, &p.dx);
-    let mut stage = *x;
-    let (mut k2, mut k3, mut k4) = ([0.0; N_STATE], [0.0; N_STATE], [0.0; N_STATE]);
-    axpy_into(&mut stage, x, 0.5 * h, k1);
-    a.evaluate_near(&stage, d, g, &mut k2);
-    axpy_into(&mut stage, x, 0.5 * h, &k2);
-    a.evaluate_near(&stage, d, g, &mut k3);
-    axpy_into(&mut stage, x, h, &k3);
-    a.evaluate_near(&stage, d, g, &mut k4);
+    let Stages { stage, k2, k3, k4 } = b;
+    axpy_into(stage, x, 0.5 * h, k1);
+    a.evaluate_near(stage, d, g, k2);
+    axpy_into(stage, x, 0.5 * h, k2);
+    a.evaluate_near(stage, d, g, k3);
+    axpy_into(stage, x, h, k3);
+    a.evaluate_near(stage, d, g, k4);
     let h6 = h / 6.0;
     for j in 0..N_STATE {
         out[j] = x[j] + h6 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
@@ -133,8 +163,18 @@ fn rk4_into(a: &Actuator, d: &Drive, p: &Point, h: f64, g: &Expansion, out: &mut
 /// An RK4 step from `p`, done again in [`REFINE`] parts when its energy-balance error
 /// exceeds the actuator's `solver_tolerance` (`depth` levels more at most); writes the point
 /// at its end into `end`.
-fn advance(a: &Actuator, d: &Drive, p: &Point, end: &mut Point, h: f64, g: &Expansion, depth: u32) {
-    rk4_into(a, d, p, h, g, &mut end.x);
+#[allow(clippy::too_many_arguments)]
+fn advance(
+    a: &Actuator,
+    d: &Drive,
+    p: &Point,
+    end: &mut Point,
+    h: f64,
+    g: &Expansion,
+    depth: u32,
+    b: &mut Stages,
+) {
+    rk4_into(a, d, p, h, g, &mut end.x, b);
     end.flows = a.evaluate_near(&end.x, d, g, &mut end.dx);
     end.stored = a.stored_energy_at_length(&end.x, end.flows.length);
     if depth == 0 || balance_error(p, end) <= a.solver_tolerance {
@@ -143,7 +183,7 @@ fn advance(a: &Actuator, d: &Drive, p: &Point, end: &mut Point, h: f64, g: &Expa
     let part = h / REFINE as f64;
     let mut from = *p;
     for _ in 0..REFINE {
-        advance(a, d, &from, end, part, g, depth - 1);
+        advance(a, d, &from, end, part, g, depth - 1, b);
         from = *end;
     }
 }
@@ -213,6 +253,7 @@ pub fn advance_cursor(
     let mut at = c.at;
     let [b0, b1] = &mut c.points;
     let (mut p, mut q) = if at == 0 { (b0, b1) } else { (b1, b0) };
+    let mut stages = Stages::new(&p.x);
     for k in 0..=n {
         if let Some((switch, later)) = switch_at
             && switch == k
@@ -230,7 +271,7 @@ pub fn advance_cursor(
         if (p.x[ix::SURFACE_ANGLE] - g.theta).abs() > 2.5e-4 {
             g = a.rlc.expansion(p.x[ix::SURFACE_ANGLE]);
         }
-        advance(a, &drive, p, q, h, &g, DEPTH);
+        advance(a, &drive, p, q, h, &g, DEPTH, &mut stages);
         std::mem::swap(&mut p, &mut q);
         at ^= 1;
     }
@@ -259,6 +300,29 @@ mod tests {
         assert_eq!(substeps(1e-4, 1e-4), 1);
         assert_eq!(substeps(1.5e-4, 1e-4), 2);
         assert_eq!(substeps(1e-9, 1e-4), 1);
+    }
+
+    #[test]
+    fn an_evaluation_writes_every_derivative() {
+        // the stage buffers are reused without zeroing: every entry must be written
+        use crate::model::variables::{Inputs, Parameters};
+        let a = Actuator::new(&Parameters::default()).unwrap();
+        for u in [
+            Inputs::default(),
+            Inputs {
+                theta_ref: 0.3,
+                hinge_moment: 2000.0,
+                drive_enable: false,
+                ..Inputs::default()
+            },
+        ] {
+            let d = a.drive(&u, false);
+            let mut x = [0.0; N_STATE];
+            x[ix::MOTOR_SPEED] = 50.0;
+            let mut dx = [f64::NAN; N_STATE];
+            a.evaluate_near(&x, &d, &a.rlc.expansion(0.0), &mut dx);
+            assert!(dx.iter().all(|v| v.is_finite()), "{dx:?}");
+        }
     }
 
     #[test]
