@@ -139,7 +139,8 @@ pub struct FreqPoint {
     /// Phase of θ relative to θ_ref (deg, negative = lag), unwrapped across frequencies.
     pub phase_deg: f64,
     /// Fraction of the fitted samples at which a demand of the cascade was at its limit
-    /// (speed demand at the rate limit, torque demand at the torque limit, full duty):
+    /// (command at the rate limit, speed demand at its limit, torque demand at the torque limit,
+    /// full duty):
     /// 0 for a small-signal (linear) point; above 0 the amplitude is too large here.
     pub saturated: f64,
 }
@@ -468,8 +469,8 @@ pub fn write(dir: &Path, r: &FreqResult) -> Result<Vec<PathBuf>, ReportError> {
         md += "\nNo demand of the cascade reached its limit: the response is small-signal at every frequency.\n";
     } else {
         md += &format!(
-            "\n**Not small-signal at {} Hz**: a demand of the cascade (speed demand at the rate limit, \
-             torque demand at the torque limit, or full duty) reached its limit there, so the gain and \
+            "\n**Not small-signal at {} Hz**: a demand of the cascade (command at the rate limit, \
+             speed demand at its limit, torque demand at the torque limit, or full duty) reached its limit there, so the gain and \
              phase depend on the amplitude; use a smaller --amplitude for the linear response.\n",
             saturated.join(", ")
         );
