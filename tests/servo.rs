@@ -252,6 +252,28 @@ fn small_steps_overshoot_less_than_10_percent_without_a_limit_cycle() {
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 
+/// The small-step figures see a servo that is not well damped: without the command shaping
+/// (filter 0.1 ms) and with 4× the position gain a 0.5° step overshoots beyond 10 %; with 8× it
+/// limit-cycles (measured: 18 % and 0.47° peak to peak).
+#[test]
+fn the_small_step_checks_catch_an_underdamped_servo() {
+    let base = Parameters::default();
+    let servo = |gain: f64| Parameters {
+        ctrl_position_gain: gain * base.ctrl_position_gain,
+        ctrl_command_filter_time: 1e-4,
+        ctrl_command_bandwidth: 8.0 / 1e-4,
+        ..base.clone()
+    };
+    let (f, _) = small_step(&servo(4.0), 20.0, 0.0, 0.5f64.to_radians(), 0.0);
+    assert!(f.overshoot > 0.10, "overshoot {}", f.overshoot);
+    let (_, pp) = small_step(&servo(8.0), 20.0, 0.0, 0.5f64.to_radians(), 0.0);
+    assert!(
+        pp.to_degrees() > 0.04,
+        "limit cycle {} deg p-p",
+        pp.to_degrees()
+    );
+}
+
 /// Gain of θ/θ_ref at `f` Hz for a sine of `amplitude` about 0 at 20 °C, 270 V, no load: sine
 /// dwell, the first two periods (at least 0.5 s) discarded, four whole periods fitted by least
 /// squares.
