@@ -28,8 +28,8 @@
 //!   `L_p(s) = (K_p/N)·T_v(s)/s` (T_v the closed speed loop on the two-mass plant) is at least
 //!   [`POSITION_PHASE_MARGIN`] (70°: no resonance peak, damping ≥ 0.7), and at most
 //!   [`POSITION_MODE_FRACTION`] = 1/8 of ω_s (the rod sees the surface mode; the loop's gain
-//!   there stays below −18 dB); rudder baseline: the mode bound holds, ω_p = 36.3 rad/s,
-//!   phase margin 88.8°, gain margin 41.5 dB;
+//!   there: −25 dB); rudder baseline: the mode bound holds, ω_p = 36.3 rad/s, phase margin
+//!   88.8°, gain margin 41.5 dB;
 //! - **command shaping** (outside the loop): rate limiter at the target surface rate Ω_max
 //!   (times the arm b(θ): uniform surface rate over the stroke), linear below it with
 //!   bandwidth k_r = [`COMMAND_BANDWIDTH_RATIO`]/τ_f; then two first-order stages τ_f
@@ -558,6 +558,10 @@ mod tests {
             (position.crossover / omega_p - 1.0).abs() < 0.15,
             "{position:?}"
         );
+        // at the surface mode the position loop's gain is small (the rod sees that mode)
+        let at_mode = 20.0 * l.position_open(l.surface_mode).norm().log10();
+        eprintln!("position loop gain at the surface mode {at_mode:.1} dB");
+        assert!(at_mode < -12.0, "{at_mode} dB");
         // small signal, command to rod: no resonance peak (≤ 0 dB within 0.01 dB)
         let peak = Loops::peak_db(|w| l.command_response(w));
         eprintln!("command response peak {peak:.3} dB");
