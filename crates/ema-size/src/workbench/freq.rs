@@ -27,7 +27,6 @@ use crate::report::ReportError;
 use crate::report::chart::{Figure, Line, PALETTE, Panel, write_figure};
 use crate::units::{self, Dimension};
 use ema::model::EmaModel;
-use ema::model::actuator::ix;
 use ema::model::variables::Inputs;
 use fmi_export::contract::{FmuModel, StepError};
 use rayon::prelude::*;
@@ -140,7 +139,8 @@ pub struct FreqPoint {
     /// Phase of θ relative to θ_ref (deg, negative = lag), unwrapped across frequencies.
     pub phase_deg: f64,
     /// Fraction of the fitted samples at which a demand of the cascade was at its limit
-    /// (speed demand at the rate limit, torque demand at the torque limit, full duty):
+    /// (command at the rate limit, speed demand at its limit, torque demand at the torque limit,
+    /// full duty):
     /// 0 for a small-signal (linear) point; above 0 the amplitude is too large here.
     pub saturated: f64,
 }
@@ -250,21 +250,8 @@ fn dwell_run(
             }
         })?;
         theta.push(m.outputs().theta);
-        if (count_from..n).contains(&(k + 1)) {
-            let a = m
-                .actuator()
-                .ok_or_else(|| SimulationError("the model is not initialised".into()))?;
-            let x = m.state();
-            let c = &a.controller;
-            let arm = a.rlc.length_and_arm(x[ix::SURFACE_ANGLE]).1;
-            let speed = c.position_gain * (a.rlc.extension(u) - x[ix::ROD_POSITION]);
-            let torque = c.speed_gain * (x[ix::SPEED_DEMAND] - x[ix::MOTOR_SPEED]);
-            if speed.abs() >= c.speed_limit * arm * a.inv_arm_at_zero
-                || torque.abs() >= c.torque_limit
-                || m.outputs().duty.abs() >= 1.0 - 1e-9
-            {
-                saturated += 1;
-            }
+        if (count_from..n).contains(&(k + 1)) && m.controller_saturated() {
+            saturated += 1;
         }
     }
     Ok((theta, saturated))
@@ -482,8 +469,8 @@ pub fn write(dir: &Path, r: &FreqResult) -> Result<Vec<PathBuf>, ReportError> {
         md += "\nNo demand of the cascade reached its limit: the response is small-signal at every frequency.\n";
     } else {
         md += &format!(
-            "\n**Not small-signal at {} Hz**: a demand of the cascade (speed demand at the rate limit, \
-             torque demand at the torque limit, or full duty) reached its limit there, so the gain and \
+            "\n**Not small-signal at {} Hz**: a demand of the cascade (command at the rate limit, \
+             speed demand at its limit, torque demand at the torque limit, or full duty) reached its limit there, so the gain and \
              phase depend on the amplitude; use a smaller --amplitude for the linear response.\n",
             saturated.join(", ")
         );
