@@ -54,6 +54,7 @@
     <Unit name="V/s"><BaseUnit kg="1" m="2" s="-4" A="-1"/></Unit>
     <Unit name="rad/s2"><BaseUnit rad="1" s="-2"/></Unit>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="N.m/s"><BaseUnit kg="1" m="2" s="-3"/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: refused calls and values, solver failures"/>
@@ -563,8 +564,17 @@
     <ScalarVariable name="current_integrator" valueReference="2001" causality="local" variability="continuous" initial="calculated" description="State of the current controller's PI integrator">
       <Real unit="V"/>
     </ScalarVariable>
-    <ScalarVariable name="speed_demand" valueReference="2002" causality="local" variability="continuous" initial="calculated" description="Filtered motor speed demand of the position loop">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="limited_demand" valueReference="2002" causality="local" variability="continuous" initial="calculated" description="Rate-limited rod position demand of the command shaping">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="filtered_demand" valueReference="2003" causality="local" variability="continuous" initial="calculated" description="Rod position demand after the first stage of the command filter">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="shaped_demand" valueReference="2004" causality="local" variability="continuous" initial="calculated" description="Shaped rod position demand (after both stages of the command filter), the position loop's reference">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="speed_integrator" valueReference="2005" causality="local" variability="continuous" initial="calculated" description="State of the speed PI integrator (torque demand)">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="der(motor_current)" valueReference="2010" causality="local" variability="continuous" initial="calculated" description="Rate of change of the winding current">
       <Real unit="A/s"/>
@@ -584,8 +594,17 @@
     <ScalarVariable name="der(theta_dot)" valueReference="2015" causality="local" variability="continuous" initial="calculated" description="Surface angular acceleration">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="der(speed_demand)" valueReference="2016" causality="local" variability="continuous" initial="calculated" description="Rate of change of the filtered speed demand">
-      <Real unit="rad/s2"/>
+    <ScalarVariable name="der(limited_demand)" valueReference="2016" causality="local" variability="continuous" initial="calculated" description="Rate of the rate-limited rod demand">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(filtered_demand)" valueReference="2018" causality="local" variability="continuous" initial="calculated" description="Rate of the first filter stage's rod demand">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(shaped_demand)" valueReference="2019" causality="local" variability="continuous" initial="calculated" description="Rate of the shaped rod demand">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(speed_integrator)" valueReference="2020" causality="local" variability="continuous" initial="calculated" description="Rate of change of the speed PI integrator">
+      <Real unit="N.m/s"/>
     </ScalarVariable>
     <ScalarVariable name="der(work_load)" valueReference="2017" causality="local" variability="continuous" initial="calculated" description="Power delivered to the load, hinge_moment * theta_dot">
       <Real unit="W"/>

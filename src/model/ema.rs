@@ -587,7 +587,10 @@ fn state_variable_names() -> [(&'static str, &'static str); N_STATE] {
     names[ix::ROD_VELOCITY] = ("rod_velocity", "der(rod_velocity)");
     names[ix::SURFACE_ANGLE] = ("theta", "theta_dot");
     names[ix::SURFACE_RATE] = ("theta_dot", "der(theta_dot)");
-    names[ix::SPEED_DEMAND] = ("speed_demand", "der(speed_demand)");
+    names[ix::LIMITED_DEMAND] = ("limited_demand", "der(limited_demand)");
+    names[ix::FILTERED_DEMAND] = ("filtered_demand", "der(filtered_demand)");
+    names[ix::SHAPED_DEMAND] = ("shaped_demand", "der(shaped_demand)");
+    names[ix::SPEED_INTEGRATOR] = ("speed_integrator", "der(speed_integrator)");
     names[ix::ENERGY_SUPPLIED] = ("energy_supplied", "supply_power");
     names[ix::WORK_LOAD] = ("work_load", "der(work_load)");
     use Loss::*;
@@ -733,7 +736,10 @@ impl ModelExchange for EmaModel {
         n[ix::ROD_VELOCITY] = rod * per_motor_radian;
         n[ix::SURFACE_ANGLE] = theta;
         n[ix::SURFACE_RATE] = theta * per_motor_radian;
-        n[ix::SPEED_DEMAND] = motor_speed;
+        n[ix::LIMITED_DEMAND] = rod;
+        n[ix::FILTERED_DEMAND] = rod;
+        n[ix::SHAPED_DEMAND] = rod;
+        n[ix::SPEED_INTEGRATOR] = self.params.motor_peak_torque.abs().max(1e-6);
         nominal.copy_from_slice(&n);
     }
 
