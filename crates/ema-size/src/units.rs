@@ -21,6 +21,7 @@
 //! | inertia     | `kg.m2`                                                  | kg·m² |
 //! | stiffness   | `N/m`, `N/mm`, `N/um`, `kN/mm`                           | N/m |
 //! | damping     | `N.s/m`, `kN.s/m`                                        | N·s/m |
+//! | level       | `dB` (a gain ratio 20·log10, kept in dB)                 | dB |
 //! | number      | none: a plain number (objective weights)                 | the number |
 //!
 //! In a case file every quantity needs its unit, except fractions (`"10 %"`, `0.1` or
@@ -61,6 +62,9 @@ pub enum Dimension {
     Inertia,
     Stiffness,
     Damping,
+    /// A gain level in decibels (20·log10 of an amplitude ratio), kept in dB: a resonance
+    /// peak limit.
+    Level,
     /// A plain number (no unit), e.g. an objective weight.
     Number,
 }
@@ -117,6 +121,7 @@ impl Dimension {
                 unit!("kN/mm", Pow10(6)),
             ],
             Dimension::Damping => &[unit!("N.s/m", SI), unit!("kN.s/m", Pow10(3))],
+            Dimension::Level => &[unit!("dB", SI)],
             Dimension::Number => &[],
         }
     }
@@ -136,6 +141,7 @@ impl Dimension {
             Dimension::Inertia => "an inertia",
             Dimension::Stiffness => "a stiffness",
             Dimension::Damping => "a damping",
+            Dimension::Level => "a level",
             Dimension::Number => "a plain number",
         }
     }
@@ -155,6 +161,7 @@ impl Dimension {
             Dimension::Inertia => "\"20 kg.m2\"",
             Dimension::Stiffness => "\"150 N/um\"",
             Dimension::Damping => "\"36500 N.s/m\"",
+            Dimension::Level => "\"2 dB\"",
             Dimension::Number => "1",
         }
     }

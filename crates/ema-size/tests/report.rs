@@ -45,6 +45,8 @@ fn case() -> Requirements {
         mass_weight: 1.0,
         current_weight: 0.0,
         gear_types: vec![GearType::Spur, GearType::Helical, GearType::Bevel],
+        envelope: ema_size::requirements::rudder().envelope,
+        small_signal: ema_size::requirements::rudder().small_signal,
     }
 }
 

@@ -37,6 +37,20 @@ mass_weight = 1
 current_weight = 0
 [gears]
 types = ["spur", "helical", "bevel"]
+[envelope]
+temperature_min = "-55 degC"
+temperature_max = "70 degC"
+voltage_min = "250 V"
+voltage_max = "280 V"
+load_fractions = ["0 %", "100 %"]
+load_directions = ["opposing", "aiding"]
+[small_signal]
+step_amplitudes = ["0.5 deg", "2 deg"]
+step_starts = ["0 deg", "15 deg"]
+overshoot = "10 %"
+limit_cycle = "0.02 deg"
+resonance_peak = "2 dB"
+frequency_amplitude = "1 deg"
 "#;
 
 /// BASE with line `line` (1-based) replaced by `text` (which may hold several lines).
@@ -281,7 +295,8 @@ fn damping_inertia_voltage_and_weights() {
     assert_eq!(r.attachment_damping, 36500.0);
     let r = parse(&with_value(6, "inertia", "\"12.5 kg.m2\"")).unwrap();
     assert_eq!(r.surface_inertia, 12.5);
-    let r = parse(&with_value(23, "voltage", "\"28 V\"")).unwrap();
+    // a 28 V bus, with its own envelope
+    let r = parse(&with_value(23, "voltage", "\"28 V\"").replace("\"250 V\"", "\"22 V\"")).unwrap();
     assert_eq!(r.supply_voltage, 28.0);
     let r = parse(&with_value(30, "current_weight", "0.25")).unwrap();
     assert_eq!(r.current_weight, 0.25);
@@ -467,7 +482,8 @@ fn error_unknown_key_at_the_top_level() {
 fn error_unknown_subsection_of_a_known_section() {
     // `[surface.extra]` adds a table `extra` to [surface]; it is reported at its header.
     let text = format!("{BASE}[surface.extra]\nx = 1\n");
-    expect_error(&text, "extra", Some(33), &["unknown key in [surface]"]);
+    let header = BASE.lines().count() + 1;
+    expect_error(&text, "extra", Some(header), &["unknown key in [surface]"]);
 }
 
 // ----------------------------------------------------------------------------------------
@@ -927,4 +943,265 @@ fn error_unreadable_file_names_the_file() {
 fn every_error_is_a_std_error() {
     let e: Box<dyn std::error::Error> = Box::new(parse("x = 1").unwrap_err());
     assert!(e.to_string().contains("`x`"), "{e}");
+}
+
+// ---- [envelope] and [small_signal] (lines 33–46 of BASE) ----
+
+#[test]
+fn envelope_and_small_signal_read_to_si() {
+    let r = parse(BASE).unwrap();
+    let e = &r.envelope;
+    assert_eq!(e.temperature, (218.15, 343.15));
+    assert_eq!(e.voltage, (250.0, 280.0));
+    assert_eq!(e.load_fractions, vec![0.0, 1.0]);
+    assert_eq!(
+        e.load_directions,
+        vec![
+            requirements::Direction::Opposing,
+            requirements::Direction::Aiding
+        ]
+    );
+    let s = &r.small_signal;
+    assert_eq!(
+        s.step_amplitudes,
+        vec![0.5f64.to_radians(), 2f64.to_radians()]
+    );
+    assert_eq!(s.step_starts, vec![0.0, 15f64.to_radians()]);
+    assert_eq!(s.overshoot, 0.1);
+    assert_eq!(s.limit_cycle, 0.02f64.to_radians());
+    assert_eq!(s.resonance_peak_db, 2.0);
+    assert_eq!(s.frequency_amplitude, 1f64.to_radians());
+    // the rudder case carries the values of ema-brief §6.2
+    let rudder = requirements::rudder();
+    assert_eq!(rudder.envelope, r.envelope);
+    assert_eq!(rudder.small_signal, r.small_signal);
+}
+
+#[test]
+fn the_corners_are_the_design_point_then_every_extreme_with_every_load() {
+    let r = parse(BASE).unwrap();
+    let corners = r.envelope.corners(&r);
+    // design point first: the published case step
+    assert_eq!(corners[0], requirements::Condition::design_point(&r));
+    assert_eq!(corners[0].load_fraction, 1.0);
+    // 5 (T, U) points × 3 loads (0, +1, −1), the design point's full opposing load once
+    assert_eq!(corners.len(), 15, "{corners:#?}");
+    for t in [218.15, 293.15, 343.15] {
+        for u in [250.0, 270.0, 280.0] {
+            let extreme = t != 293.15 && u != 270.0;
+            let design = t == 293.15 && u == 270.0;
+            for f in [0.0, 1.0, -1.0] {
+                let n = corners
+                    .iter()
+                    .filter(|c| c.temperature == t && c.voltage == u && c.load_fraction == f)
+                    .count();
+                assert_eq!(n, usize::from(extreme || design), "{t} K {u} V {f}");
+            }
+        }
+    }
+    assert_eq!(
+        corners
+            .iter()
+            .find(|c| c.load_fraction < 0.0)
+            .unwrap()
+            .describe(),
+        "20 °C, 270 V, 100 % load aiding"
+    );
+    assert_eq!(r.envelope.operating_points(&r).len(), 5);
+    // opposing only, one temperature: no aiding loads, no duplicate points
+    let one = with_value(39, "load_directions", r#"["opposing"]"#)
+        .replace(
+            r#"temperature_min = "-55 degC""#,
+            r#"temperature_min = "20 degC""#,
+        )
+        .replace(
+            r#"temperature_max = "70 degC""#,
+            r#"temperature_max = "20 degC""#,
+        );
+    let r = parse(&one).unwrap();
+    let corners = r.envelope.corners(&r);
+    assert!(corners.iter().all(|c| c.load_fraction >= 0.0));
+    assert_eq!(corners.len(), 3 * 2, "{corners:#?}");
+}
+
+#[test]
+fn envelope_and_small_signal_write_back_bit_for_bit() {
+    let r = requirements::rudder();
+    let text = requirements::to_toml(&r, "round trip");
+    let back = requirements::parse(&text, "back.toml").unwrap();
+    assert_eq!(back.envelope, r.envelope);
+    assert_eq!(back.small_signal, r.small_signal);
+}
+
+#[test]
+fn error_missing_envelope_or_small_signal_section() {
+    let without = |from: usize, to: usize| {
+        BASE.lines()
+            .enumerate()
+            .filter(|(k, _)| !(from - 1..to).contains(k))
+            .map(|(_, l)| format!("{l}\n"))
+            .collect::<String>()
+    };
+    expect_error(
+        &without(33, 39),
+        "envelope",
+        None,
+        &["missing section [envelope]", "load_fractions"],
+    );
+    expect_error(
+        &without(40, 46),
+        "small_signal",
+        None,
+        &["missing section [small_signal]"],
+    );
+    expect_error(
+        &with_line(38, ""),
+        "load_fractions",
+        Some(33),
+        &["missing key in [envelope]", "array of a fraction"],
+    );
+    expect_error(
+        &with_line(41, "step_amplitude = [\"1 deg\"]"),
+        "step_amplitude",
+        Some(41),
+        &["unknown key in [small_signal]", "step_amplitudes"],
+    );
+}
+
+#[test]
+fn error_envelope_values_name_key_line_and_expectation() {
+    expect_error(
+        &with_value(34, "temperature_min", "\"-55 V\""),
+        "temperature_min",
+        Some(34),
+        &["expected a temperature", "\"V\""],
+    );
+    expect_error(
+        &with_value(34, "temperature_min", "\"30 degC\""),
+        "temperature_min",
+        Some(34),
+        &[
+            "design point",
+            "[environment] temperature = 293.15 K",
+            "inside the envelope",
+        ],
+    );
+    expect_error(
+        &with_value(37, "voltage_max", "\"260 V\""),
+        "voltage_max",
+        Some(37),
+        &["[supply] voltage = 270 V", "inside the envelope"],
+    );
+    expect_error(
+        &with_value(36, "voltage_min", "\"290 V\""),
+        "voltage_max",
+        Some(37),
+        &["maximum \"280 V\" is below its minimum \"290 V\""],
+    );
+    expect_error(
+        &with_value(36, "voltage_min", "-10"),
+        "voltage_min",
+        Some(36),
+        &[
+            "a string with a number and a unit",
+            "found an integer (-10)",
+        ],
+    );
+    // an element of an array: its own line, the array's key
+    let text = with_line(38, "load_fractions = [\n  \"0 %\",\n  \"120 %\",\n]");
+    expect_error(
+        &text,
+        "load_fractions",
+        Some(40),
+        &["in [0, 1]", "1.2", "load_directions"],
+    );
+    expect_error(
+        &with_value(38, "load_fractions", "[0.5, \"50 %\"]"),
+        "load_fractions",
+        Some(38),
+        &["duplicate load fraction 0.5"],
+    );
+    expect_error(
+        &with_value(38, "load_fractions", "[\"1 deg\"]"),
+        "load_fractions",
+        Some(38),
+        &["expected a fraction", "\"deg\""],
+    );
+    expect_error(
+        &with_value(38, "load_fractions", "[]"),
+        "load_fractions",
+        Some(38),
+        &["array is empty"],
+    );
+    expect_error(
+        &with_value(38, "load_fractions", "\"100 %\""),
+        "load_fractions",
+        Some(38),
+        &["expected an array of a fraction", "found a string"],
+    );
+    expect_error(
+        &with_value(39, "load_directions", "[\"opposing\", \"against\"]"),
+        "load_directions",
+        Some(39),
+        &["unknown load direction \"against\"", "opposing, aiding"],
+    );
+    expect_error(
+        &with_value(39, "load_directions", "[\"aiding\", \"aiding\"]"),
+        "load_directions",
+        Some(39),
+        &["duplicate load direction"],
+    );
+}
+
+#[test]
+fn error_small_signal_values_name_key_line_and_expectation() {
+    expect_error(
+        &with_value(41, "step_amplitudes", "[\"0.5 deg\", \"-2 deg\"]"),
+        "step_amplitudes",
+        Some(41),
+        &["must be positive", "-2 deg"],
+    );
+    expect_error(
+        &with_value(41, "step_amplitudes", "[\"0.5\"]"),
+        "step_amplitudes",
+        Some(41),
+        &["expected an angle", "found no unit"],
+    );
+    // 29 deg + the largest step (2 deg) leaves the 0..30 deg travel
+    expect_error(
+        &with_value(42, "step_starts", "[\"0 deg\", \"29 deg\"]"),
+        "step_starts",
+        Some(42),
+        &["from 29 deg by up to 2 deg leaves the travel [0 deg, 30 deg]"],
+    );
+    expect_error(
+        &with_value(43, "overshoot", "\"100 %\""),
+        "overshoot",
+        Some(43),
+        &["in [0, 1)"],
+    );
+    expect_error(
+        &with_value(44, "limit_cycle", "\"-0.02 deg\""),
+        "limit_cycle",
+        Some(44),
+        &["zero or positive"],
+    );
+    expect_error(
+        &with_value(45, "resonance_peak", "\"2 %\""),
+        "resonance_peak",
+        Some(45),
+        &["expected a level (dB)", "\"%\""],
+    );
+    expect_error(
+        &with_value(45, "resonance_peak", "\"-1 dB\""),
+        "resonance_peak",
+        Some(45),
+        &["zero or positive"],
+    );
+    expect_error(
+        &with_value(46, "frequency_amplitude", "\"20 deg\""),
+        "frequency_amplitude",
+        Some(46),
+        &["peak-to-peak within the travel"],
+    );
 }

@@ -4,8 +4,8 @@
 
 use super::{X_NAMES, design_vector};
 use crate::catalog::GearType;
-use crate::requirements::Requirements;
 use crate::requirements::tolerances::{Distribution, Tolerance, Toleranced};
+use crate::requirements::{Direction, Envelope, Requirements, SmallSignal};
 use crate::sizing::outcome::{
     Component, ComponentKind, ConstraintReport, Design, SizingOutcome, SnapPenalty, Verification,
     nan_if_null,
@@ -233,6 +233,8 @@ pub enum ReportReadError {
     GearType(String),
     #[error("case.tolerances: {0}")]
     Tolerance(String),
+    #[error("case.envelope.load_directions: {0}")]
+    Direction(String),
 }
 
 /// `parameters` of report.json: every name must be a parameter of the EMA FMU.
@@ -337,8 +339,37 @@ pub struct ReportCase {
     pub mass_weight: Si<f64>,
     pub current_weight: Si<f64>,
     pub gear_types: Vec<String>,
+    /// The case's `[envelope]`.
+    pub envelope: ReportEnvelope,
+    /// The case's `[small_signal]`.
+    pub small_signal: ReportSmallSignal,
     /// The case's `[tolerances]` (empty without them), for Monte-Carlo studies of the design.
     pub tolerances: Vec<ReportTolerance>,
+}
+
+/// report.json `case.envelope`: the case's `[envelope]` in SI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportEnvelope {
+    pub temperature_range: Si<[f64; 2]>,
+    pub voltage_range: Si<[f64; 2]>,
+    /// Fractions of `hinge_moment`.
+    pub load_fractions: Si<Vec<f64>>,
+    /// "opposing", "aiding".
+    pub load_directions: Vec<String>,
+}
+
+/// report.json `case.small_signal`: the case's `[small_signal]` in SI (the resonance peak in
+/// dB).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportSmallSignal {
+    pub step_amplitudes: Si<Vec<f64>>,
+    pub step_starts: Si<Vec<f64>>,
+    pub overshoot: Si<f64>,
+    pub limit_cycle: Si<f64>,
+    pub resonance_peak: Si<f64>,
+    pub frequency_amplitude: Si<f64>,
 }
 
 /// One tolerance of the case: the toleranced quantity (its `[tolerances]` key), the
@@ -415,6 +446,25 @@ impl ReportCase {
             mass_weight: si(r.mass_weight, "1/kg"),
             current_weight: si(r.current_weight, "1/A"),
             gear_types: r.gear_types.iter().map(|g| g.to_string()).collect(),
+            envelope: ReportEnvelope {
+                temperature_range: si([r.envelope.temperature.0, r.envelope.temperature.1], "K"),
+                voltage_range: si([r.envelope.voltage.0, r.envelope.voltage.1], "V"),
+                load_fractions: si(r.envelope.load_fractions.clone(), "1"),
+                load_directions: r
+                    .envelope
+                    .load_directions
+                    .iter()
+                    .map(|d| d.name().to_string())
+                    .collect(),
+            },
+            small_signal: ReportSmallSignal {
+                step_amplitudes: si(r.small_signal.step_amplitudes.clone(), "rad"),
+                step_starts: si(r.small_signal.step_starts.clone(), "rad"),
+                overshoot: si(r.small_signal.overshoot, "1"),
+                limit_cycle: si(r.small_signal.limit_cycle, "rad"),
+                resonance_peak: si(r.small_signal.resonance_peak_db, "dB"),
+                frequency_amplitude: si(r.small_signal.frequency_amplitude, "rad"),
+            },
             tolerances: r.tolerances.iter().map(ReportTolerance::new).collect(),
         }
     }
@@ -458,6 +508,40 @@ impl ReportCase {
             mass_weight: self.mass_weight.value,
             current_weight: self.current_weight.value,
             gear_types,
+            envelope: Envelope {
+                temperature: (
+                    self.envelope.temperature_range.value[0],
+                    self.envelope.temperature_range.value[1],
+                ),
+                voltage: (
+                    self.envelope.voltage_range.value[0],
+                    self.envelope.voltage_range.value[1],
+                ),
+                load_fractions: self.envelope.load_fractions.value.clone(),
+                load_directions: self
+                    .envelope
+                    .load_directions
+                    .iter()
+                    .map(|name| {
+                        Direction::ALL
+                            .into_iter()
+                            .find(|d| d.name() == name)
+                            .ok_or_else(|| {
+                                ReportReadError::Direction(format!(
+                                    "{name:?} is not a load direction (opposing, aiding)"
+                                ))
+                            })
+                    })
+                    .collect::<Result<_, _>>()?,
+            },
+            small_signal: SmallSignal {
+                step_amplitudes: self.small_signal.step_amplitudes.value.clone(),
+                step_starts: self.small_signal.step_starts.value.clone(),
+                overshoot: self.small_signal.overshoot.value,
+                limit_cycle: self.small_signal.limit_cycle.value,
+                resonance_peak_db: self.small_signal.resonance_peak.value,
+                frequency_amplitude: self.small_signal.frequency_amplitude.value,
+            },
             tolerances: self
                 .tolerances
                 .iter()
@@ -469,21 +553,33 @@ impl ReportCase {
             serde_json::to_value(self).unwrap_or(Value::Null),
             serde_json::to_value(ReportCase::new(&r)).unwrap_or(Value::Null),
         );
-        if let (Value::Object(w), Value::Object(e)) = (&written, &expected) {
-            for (key, exp) in e {
-                if let (Some(unit), Some(want)) = (w[key].get("unit"), exp.get("unit"))
-                    && unit != want
-                {
-                    return Err(ReportReadError::Unit {
-                        key: key.clone(),
-                        unit: unit.to_string(),
-                        expected: want.to_string(),
-                    });
-                }
-            }
-        }
+        same_units(&written, &expected, "")?;
         Ok(r)
     }
+}
+
+/// Every `unit` of `written` (report.json's `case`, or an object within it) is the one of
+/// `expected` (what the writer makes of the same case); `path` names the object ("" for
+/// `case` itself, "envelope." within it).
+fn same_units(written: &Value, expected: &Value, path: &str) -> Result<(), ReportReadError> {
+    let (Value::Object(w), Value::Object(e)) = (written, expected) else {
+        return Ok(());
+    };
+    for (key, exp) in e {
+        let Some(got) = w.get(key) else { continue };
+        match (got.get("unit"), exp.get("unit")) {
+            (Some(unit), Some(want)) if unit != want => {
+                return Err(ReportReadError::Unit {
+                    key: format!("{path}{key}"),
+                    unit: unit.to_string(),
+                    expected: want.to_string(),
+                });
+            }
+            (None, None) => same_units(got, exp, &format!("{path}{key}."))?,
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -500,8 +596,8 @@ mod tests {
         let j = serde_json::to_value(&case).unwrap();
         let rows = requirement_rows(&r);
         // every row of report.md's case table, and only those (+ name, description, gears,
-        // tolerances)
-        assert_eq!(j.as_object().unwrap().len(), rows.len() + 4);
+        // tolerances, envelope, small signal)
+        assert_eq!(j.as_object().unwrap().len(), rows.len() + 6);
         assert!(!r.tolerances.is_empty(), "the rudder case has tolerances");
         assert_eq!(
             j["tolerances"].as_array().unwrap().len(),

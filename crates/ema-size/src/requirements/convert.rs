@@ -11,54 +11,57 @@ use std::f64::consts::PI;
 
 impl<D: Dim> Q<D> {
     /// The SI value.
-    fn si(&self, doc: &Document) -> Result<f64, InputError> {
-        let dim = D::DIMENSION;
-        let err = |message: String| doc.at(&self.raw.span(), message);
-        match self.raw.get_ref() {
-            Raw::Value(toml::Value::String(s)) => {
-                units::parse(s, dim, Bare::Refused).map_err(|e| {
-                    err(match e {
-                        // the value as TOML wrote it, quotes included
-                        UnitError::Unreadable { .. } => format!(
-                            "cannot read {} as a finite number followed by a unit; expected {}",
-                            self.written(),
-                            Self::expected()
-                        ),
-                        UnitError::NoUnit { .. } => format!(
-                            "expected {}, found no unit in {}",
-                            dim.describe(false),
-                            self.written()
-                        ),
-                        e @ UnitError::WrongUnit { .. } => e.to_string(),
-                    })
-                })
-            }
-            Raw::Value(toml::Value::Integer(i)) if dim.plain_in_case_files() => Ok(*i as f64),
-            Raw::Value(toml::Value::Float(x)) if dim.plain_in_case_files() => {
-                if x.is_finite() {
-                    Ok(*x)
-                } else {
-                    Err(err(format!(
-                        "cannot read {} as a finite number followed by a unit; expected {}",
-                        self.written(),
-                        Self::expected()
-                    )))
-                }
-            }
-            other => {
-                let expected = if dim.plain_in_case_files() {
-                    Self::expected()
-                } else {
-                    format!("a string with a number and a unit: {}", Self::expected())
-                };
-                Err(err(format!("expected {expected}; found {}", other.found())))
-            }
-        }
+    pub(super) fn si(&self, doc: &Document) -> Result<f64, InputError> {
+        si_of::<D>(self.raw.get_ref()).map_err(|message| doc.at(&self.raw.span(), message))
     }
 
     /// The value as written (`"30 deg"`), for messages.
-    fn written(&self) -> String {
+    pub(super) fn written(&self) -> String {
         self.raw.get_ref().written()
+    }
+}
+
+/// The SI value of `raw`, a quantity of dimension `D` (a string with its unit, or a plain
+/// number where the dimension allows one); the message says what was expected.
+pub(super) fn si_of<D: Dim>(raw: &Raw) -> Result<f64, String> {
+    let dim = D::DIMENSION;
+    let expected = <Q<D> as Entry>::expected;
+    let unreadable = || {
+        format!(
+            "cannot read {} as a finite number followed by a unit; expected {}",
+            raw.written(),
+            expected()
+        )
+    };
+    match raw {
+        Raw::Value(toml::Value::String(s)) => units::parse(s, dim, Bare::Refused).map_err(|e| {
+            match e {
+                // the value as TOML wrote it, quotes included
+                UnitError::Unreadable { .. } => unreadable(),
+                UnitError::NoUnit { .. } => format!(
+                    "expected {}, found no unit in {}",
+                    dim.describe(false),
+                    raw.written()
+                ),
+                e @ UnitError::WrongUnit { .. } => e.to_string(),
+            }
+        }),
+        Raw::Value(toml::Value::Integer(i)) if dim.plain_in_case_files() => Ok(*i as f64),
+        Raw::Value(toml::Value::Float(x)) if dim.plain_in_case_files() => {
+            if x.is_finite() {
+                Ok(*x)
+            } else {
+                Err(unreadable())
+            }
+        }
+        other => {
+            let expected = if dim.plain_in_case_files() {
+                expected()
+            } else {
+                format!("a string with a number and a unit: {}", expected())
+            };
+            Err(format!("expected {expected}; found {}", other.found()))
+        }
     }
 }
 
@@ -138,6 +141,8 @@ pub(super) fn requirements(c: &CaseFile, doc: &Document) -> Result<Requirements,
     let attachment_stiffness = i.attachment_stiffness.si(doc)?;
     let attachment_damping = i.attachment_damping.si(doc)?;
     let r = &c.response;
+    let temperature = c.environment.temperature.si(doc)?;
+    let supply_voltage = c.supply.voltage.si(doc)?;
     Ok(Requirements {
         name,
         description,
@@ -156,12 +161,14 @@ pub(super) fn requirements(c: &CaseFile, doc: &Document) -> Result<Requirements,
         max_rate: r.max_rate.si(doc)?,
         avg_rate: r.avg_rate.si(doc)?,
         stop_time: r.stop_time.si(doc)?,
-        supply_voltage: c.supply.voltage.si(doc)?,
-        temperature: c.environment.temperature.si(doc)?,
+        supply_voltage,
+        temperature,
         free_play: c.limits.free_play.si(doc)?,
         mass_weight: c.objective.mass_weight.si(doc)?,
         current_weight: c.objective.current_weight.si(doc)?,
         gear_types: c.gears.types.gears(doc)?,
+        envelope: super::envelope::envelope(&c.envelope, doc)?,
+        small_signal: super::envelope::small_signal(&c.small_signal, doc)?,
         tolerances: match &c.tolerances {
             Some(t) => super::tolerances::read(t, doc)?,
             None => Vec::new(),
@@ -550,6 +557,7 @@ pub(super) fn to_toml(r: &Requirements, header: &str) -> String {
             )],
         ),
     ];
+    sections.extend(super::envelope::to_toml(r));
     if !r.tolerances.is_empty() {
         sections.push(("tolerances", super::tolerances::to_toml(&r.tolerances)));
     }

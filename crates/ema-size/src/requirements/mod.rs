@@ -84,10 +84,12 @@
 
 mod convert;
 mod document;
+pub mod envelope;
 mod schema;
 pub mod tolerances;
 
 pub use document::InputError;
+pub use envelope::{Condition, Direction, Envelope, SmallSignal};
 
 use crate::catalog::GearType;
 use std::path::Path;
@@ -139,6 +141,10 @@ pub struct Requirements {
     /// α2 (1/A).
     pub current_weight: f64,
     pub gear_types: Vec<GearType>,
+    /// `[envelope]`: where the large step must meet every response requirement.
+    pub envelope: Envelope,
+    /// `[small_signal]`: small steps, limit cycle, frequency response.
+    pub small_signal: SmallSignal,
     /// The `[tolerances]` of the Monte-Carlo study, in key order; empty without the section.
     pub tolerances: Vec<tolerances::Tolerance>,
 }
@@ -182,6 +188,7 @@ pub fn parse(text: &str, file: &str) -> Result<Requirements, InputError> {
     let case = doc.deserialize()?;
     let req = convert::requirements(&case, &doc)?;
     convert::validate(&case, &req, &doc)?;
+    envelope::validate(&case, &req, &doc)?;
     Ok(req)
 }
 

@@ -158,6 +158,7 @@ dimensions!(
     Inertia,
     Stiffness,
     Damping,
+    Level,
     Number,
 );
 
@@ -191,6 +192,54 @@ impl<D: Dim> Entry for Q<D> {
             dim.describe(dim.plain_in_case_files()),
             dim.example()
         )
+    }
+}
+
+/// An array of quantities of dimension `D`, each as [`Q`] reads one; the elements keep
+/// their spans.
+pub struct QList<D> {
+    pub raw: Spanned<Raw>,
+    dimension: PhantomData<D>,
+}
+
+impl<D> fmt::Debug for QList<D> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.raw.fmt(f)
+    }
+}
+
+impl<'de, D> Deserialize<'de> for QList<D> {
+    fn deserialize<De: Deserializer<'de>>(d: De) -> Result<Self, De::Error> {
+        Ok(QList {
+            raw: Spanned::deserialize(d)?,
+            dimension: PhantomData,
+        })
+    }
+}
+
+impl<D: Dim> Entry for QList<D> {
+    fn expected() -> String {
+        let dim = D::DIMENSION;
+        format!(
+            "an array of {}, e.g. [{}]",
+            dim.describe(dim.plain_in_case_files()),
+            dim.example()
+        )
+    }
+}
+
+/// An array of load directions: `"opposing"` (the hinge moment opposes the motion) and/or
+/// `"aiding"` (it pulls the surface the way it moves).
+#[derive(Debug, Deserialize)]
+#[serde(transparent)]
+pub struct Directions {
+    pub raw: Spanned<Raw>,
+}
+
+impl Entry for Directions {
+    fn expected() -> String {
+        "an array of load directions (opposing, aiding), e.g. [\"opposing\", \"aiding\"]"
+            .to_string()
     }
 }
 
@@ -267,6 +316,10 @@ table! {
         limits: Limits,
         objective: Objective,
         gears: Gears,
+        /// The qualification envelope the design must meet its response in.
+        envelope: Envelope,
+        /// Small-step and frequency-response quality.
+        small_signal: SmallSignal,
         /// For `ema-size montecarlo`; optional.
         tolerances: Option<Tolerances>,
     }
@@ -344,6 +397,39 @@ table! {
     /// `[gears]`.
     Gears {
         types: GearList,
+    }
+}
+
+table! {
+    /// `[envelope]`: where the actuator operates (ema-brief §6.2): the large step must meet
+    /// every `[response]` limit in every corner.
+    Envelope {
+        temperature_min: Q<Temperature>,
+        temperature_max: Q<Temperature>,
+        voltage_min: Q<Voltage>,
+        voltage_max: Q<Voltage>,
+        /// Fractions of `[surface] hinge_moment`, each in [0, 1].
+        load_fractions: QList<Fraction>,
+        /// `opposing` and/or `aiding`.
+        load_directions: Directions,
+    }
+}
+
+table! {
+    /// `[small_signal]`: small steps, limit cycle and frequency response (ema-brief §6.2).
+    SmallSignal {
+        /// Step sizes, each > 0.
+        step_amplitudes: QList<Angle>,
+        /// Angles each small step starts from (held until settled first).
+        step_starts: QList<Angle>,
+        /// Upper limit of the small steps' overshoot.
+        overshoot: Q<Fraction>,
+        /// Upper limit of the sustained oscillation's amplitude after a small step.
+        limit_cycle: Q<Angle>,
+        /// Upper limit of the closed-loop resonance peak (dB above the low-frequency gain).
+        resonance_peak: Q<Level>,
+        /// Command amplitude of the frequency response.
+        frequency_amplitude: Q<Angle>,
     }
 }
 
