@@ -17,7 +17,7 @@ use ema_size::catalog::{Catalogs, GearType, fit};
 use ema_size::error::{Error, IoError, OptionError, VerificationError};
 use ema_size::fmu_package::{self, FmiVersion};
 use ema_size::requirements::{self, Requirements};
-use ema_size::sizing::{self, outcome::Unmet};
+use ema_size::sizing::{self, outcome::Scope};
 use ema_size::units::{self, Dimension, UnitError};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -69,6 +69,11 @@ enum Command {
         /// FMI version of the stamped FMU: 2 (FMI 2.0) or 3 (FMI 3.0), Co-Simulation.
         #[arg(long, value_name = "2|3", default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
         fmi: u8,
+        /// Size and verify at the design point only (the published method: the case step at
+        /// the [environment] temperature and [supply] voltage), not over the [envelope] and
+        /// [small_signal] of the case; report.md says which.
+        #[arg(long)]
+        nominal: bool,
     },
     /// Simulate an actuator (stamped FMU, report.json or case file) in one operating condition.
     Simulate {
@@ -266,7 +271,15 @@ pub(crate) struct Runs {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => size(None, None, None, None, None, FmiVersion::Fmi2),
+        None => size(
+            None,
+            None,
+            None,
+            None,
+            None,
+            FmiVersion::Fmi2,
+            Scope::Envelope,
+        ),
         Some(Command::Size {
             case,
             gear,
@@ -274,6 +287,7 @@ fn main() -> ExitCode {
             catalogs,
             library,
             fmi,
+            nominal,
         }) => size(
             case.as_deref(),
             gear,
@@ -281,6 +295,11 @@ fn main() -> ExitCode {
             catalogs.as_deref(),
             library,
             fmi_version(fmi),
+            if nominal {
+                Scope::Nominal
+            } else {
+                Scope::Envelope
+            },
         ),
         Some(Command::Catalogs { catalogs }) => print_catalogs(catalogs.as_deref()),
         Some(Command::Sweep {
@@ -468,6 +487,7 @@ fn size(
     catalogs: Option<&Path>,
     library_path: Option<PathBuf>,
     version: FmiVersion,
+    scope: Scope,
 ) -> Result<(), Error> {
     let mut req = match case {
         Some(path) => requirements::load(path)?,
@@ -477,7 +497,7 @@ fn size(
     let lib = library(library_path)?;
     let cat = load_catalogs(catalogs)?;
     let fits = fit::fit(&cat)?;
-    let outcome = sizing::size(&req, &cat, &fits)?;
+    let outcome = sizing::size_in(&req, &cat, &fits, scope)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&req.name));
     let chosen = outcome.chosen();
     let source = match case {
@@ -503,9 +523,10 @@ fn size(
     }
 
     println!(
-        "case `{}`: {} gear type(s) sized",
+        "case `{}`: {} gear type(s) sized and verified over {}",
         req.name,
-        outcome.alternatives.len()
+        outcome.alternatives.len(),
+        scope.describe()
     );
     for (k, d) in outcome.alternatives.iter().enumerate() {
         println!(
@@ -537,8 +558,11 @@ fn size(
             .join(", ")
     );
     if !chosen.verification.pass {
-        let unmet = chosen.verification.checks.iter().filter(|c| !c.pass);
-        return Err(VerificationError::Design(unmet.map(Unmet::from).collect()).into());
+        return Err(VerificationError::Design {
+            scope: chosen.verification.scope,
+            unmet: chosen.verification.unmet(),
+        }
+        .into());
     }
     Ok(())
 }

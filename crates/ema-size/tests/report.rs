@@ -6,9 +6,11 @@ use ema_size::analysis::{Run, step_figures};
 use ema_size::catalog::GearType;
 use ema_size::report::json::{Report, ReportCase};
 use ema_size::report::{PLOT_FILES, render_plots, report_json, report_markdown, write_reports};
+use ema_size::requirements::Condition;
 use ema_size::requirements::Requirements;
 use ema_size::sizing::outcome::{
-    Check, Component, ComponentKind, ConstraintReport, ContinuousOptimum, Design, SizingOutcome,
+    Check, Component, ComponentKind, ConditionResult, ConstraintReport, ContinuousOptimum, Design,
+    FrequencyPoint, FrequencyResult, Scope, SizingOutcome, SmallSignalResult, SmallStep,
     SnapPenalty, Verification,
 };
 use fmi_export::contract::{Causality, VarType};
@@ -196,6 +198,96 @@ fn design(gear_type: GearType, gear_mass: f64, params: Parameters, case: &Requir
             ));
         }
     }
+    // a hand-built envelope: the design point (the synthetic run's figures) and a cold corner,
+    // slower and with a higher torque, both passing
+    let condition = |c: Condition, slower: f64, torque: f64| {
+        let name = c.describe();
+        let checks = vec![
+            check(
+                "settling time (2 %)",
+                f.settling_time * slower,
+                case.settling_time,
+                "s",
+                "<=",
+            ),
+            check(
+                "motor torque vs peak rating",
+                peak_torque * torque,
+                26.7,
+                "N.m",
+                "<=",
+            ),
+        ]
+        .into_iter()
+        .map(|k| k.at(&name))
+        .collect::<Vec<_>>();
+        ConditionResult {
+            name,
+            temperature_k: c.temperature,
+            voltage_v: c.voltage,
+            load_fraction: c.load_fraction,
+            settling_time_s: f.settling_time * slower,
+            overshoot: f.overshoot,
+            steady_state_error: f.steady_state_error,
+            max_rate_deg_s: f.max_rate * DEG,
+            avg_rate_deg_s: f.avg_rate * DEG / slower,
+            peak_motor_torque_nm: peak_torque * torque,
+            peak_motor_current_a: peak_torque * torque / 0.81,
+            pass: checks.iter().all(|k| k.pass),
+            checks,
+        }
+    };
+    let cold = Condition {
+        temperature: 218.15,
+        voltage: 250.0,
+        load_fraction: 1.0,
+    };
+    let envelope = vec![
+        condition(Condition::design_point(case), 1.0, 1.0),
+        condition(cold, 1.02, 1.02),
+    ];
+    let small_name = "0.5° step from 15°";
+    let small = SmallStep {
+        name: small_name.into(),
+        start_deg: 15.0,
+        amplitude_deg: 0.5,
+        overshoot: 0.04,
+        settling_time_s: 0.12,
+        steady_state_error: 0.002,
+        limit_cycle_deg: 0.004,
+        checks: vec![
+            check("small-step overshoot", 4.0, 10.0, "%", "<").at(small_name),
+            check("limit cycle (half peak-to-peak)", 0.004, 0.02, "deg", "<=").at(small_name),
+        ],
+        pass: true,
+    };
+    let frequency = FrequencyResult {
+        condition: "20 °C, 270 V, no load".into(),
+        amplitude_deg: 1.0,
+        points: [
+            (0.5, 0.1, -6.0),
+            (2.0, 1.2, -30.0),
+            (5.0, -3.5, -120.0),
+            (20.0, -25.0, -180.0),
+        ]
+        .into_iter()
+        .map(|(frequency_hz, gain_db, phase_deg)| FrequencyPoint {
+            frequency_hz,
+            gain_db,
+            phase_deg,
+            saturated: 0.0,
+        })
+        .collect(),
+        resonance_peak_db: 1.2,
+        resonance_frequency_hz: 2.0,
+        bandwidth_hz: Some(4.6),
+        phase_lag_at_1hz_deg: Some(12.0),
+        check: check("resonance peak", 1.2, 2.0, "dB", "<=").at("20 °C, 270 V, no load"),
+        pass: true,
+    };
+    checks.push(envelope[1].checks[0].clone());
+    checks.extend(small.checks.iter().cloned());
+    checks.push(frequency.check.clone());
     let pass = checks.iter().all(|c| c.pass);
     let x = [0.0305, 0.0098, 0.00185, 2.93, 7.4, 9.1];
     let constraint = |name: &str, value: f64, limit: f64, unit: &str| {
@@ -243,6 +335,14 @@ fn design(gear_type: GearType, gear_mass: f64, params: Parameters, case: &Requir
             peak_supply_current_a: peak(run.series(|o| o.supply_current)),
             checks,
             pass,
+            scope: Scope::Envelope,
+            envelope,
+            small_signal: Some(SmallSignalResult {
+                condition: "20 °C, 270 V, no load".into(),
+                steps: vec![small],
+                pass: true,
+            }),
+            frequency: Some(frequency),
         },
         params,
         run,

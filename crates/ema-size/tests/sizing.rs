@@ -4,10 +4,10 @@
 use ema::model::variables::Parameters;
 use ema_size::catalog::{Catalogs, GearType, fit};
 use ema_size::requirements::rudder;
-use ema_size::sizing::assess::assess;
+use ema_size::sizing::assess::{Assessment, Operating, assess};
 use ema_size::sizing::brake;
 use ema_size::sizing::optimize::{self, Problem};
-use ema_size::sizing::outcome::ComponentKind;
+use ema_size::sizing::outcome::{ComponentKind, Scope};
 use ema_size::sizing::{self, SizingError, snap, stamp};
 
 mod common;
@@ -47,7 +47,18 @@ fn motor_demand_by_hand_for_the_baseline_chain() {
     let p = problem(&req, f, c, GearType::Spur);
     let (screw, gear, brk, motor) =
         optimize::components(&p, &[0.032, 0.010, 0.002, 3.0, 8.0, 9.89]);
-    let a = assess(&req, &p.geometry, &p.reference, &screw, &gear, &brk, &motor);
+    // at the design point (20 °C: K_T and R at their catalogue values)
+    let nominal = [Operating::new(req.temperature, req.supply_voltage)];
+    let a = assess(
+        &req,
+        &p.geometry,
+        &p.reference,
+        &screw,
+        &gear,
+        &brk,
+        &motor,
+        &nominal,
+    );
     // quasi-static part at the smallest arm: F·l/(2π η_s) / (r η_g) — the demand must exceed it
     // by the acceleration terms only
     let static_torque =
@@ -235,4 +246,76 @@ fn a_worm_gear_sizes_and_verifies_with_its_worm_on_the_motor_shaft() {
         .unwrap()
         .rotor_inertia;
     assert!(d.params.motor_inertia >= rotor);
+}
+
+#[test]
+fn the_envelope_constraints_are_the_worst_of_its_operating_points() {
+    let (c, f) = catalogs();
+    let req = rudder();
+    let p = problem(&req, f, c, GearType::Spur);
+    // the rudder envelope: the design point and the four (temperature, voltage) extremes
+    assert_eq!(p.operating.len(), 5);
+    assert_eq!(
+        p.operating[0],
+        Operating::new(req.temperature, req.supply_voltage)
+    );
+    let (screw, gear, brk, motor) =
+        optimize::components(&p, &[0.032, 0.010, 0.002, 3.0, 8.0, 9.89]);
+    let at = |points: &[Operating]| {
+        assess(
+            &req,
+            &p.geometry,
+            &p.reference,
+            &screw,
+            &gear,
+            &brk,
+            &motor,
+            points,
+        )
+    };
+    let cold = Operating::new(218.15, 250.0);
+    let hot = Operating::new(343.15, 250.0);
+    let nominal = at(&p.operating[..1]);
+    let envelope = at(&p.operating);
+    // cold grease: more seal and screw drag, so more torque than at 20 °C
+    assert!(
+        cold.seal_friction > 2.0 * p.operating[0].seal_friction,
+        "{cold:?}"
+    );
+    assert!(at(&[cold]).peak_motor_torque > nominal.peak_motor_torque);
+    assert_eq!(envelope.peak_motor_torque, at(&[cold]).peak_motor_torque);
+    // hot magnets: a lower K_T, so more current for the torque
+    assert!(hot.kt_factor < 1.0 && hot.resistance_factor > 1.0);
+    assert!(envelope.peak_current >= at(&[hot]).peak_current);
+    assert!(at(&[hot]).peak_current > nominal.peak_current * (1.0 + 1e-6));
+    // every constraint is at its worst point, and says which
+    for (k, c) in envelope.constraints.iter().enumerate() {
+        let worst = p
+            .operating
+            .iter()
+            .map(|o| at(std::slice::from_ref(o)).constraints[k].slack())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(c.slack(), worst, "{}", c.name);
+        let alone = at(std::slice::from_ref(&p.operating[c.at])).constraints[k].slack();
+        assert_eq!(
+            alone,
+            worst,
+            "{} at {}",
+            c.name,
+            p.operating[c.at].describe()
+        );
+    }
+    // the speed limit at 250 V is below the one at 270 V: the speed constraint binds there
+    let speed = |a: &Assessment| {
+        a.constraints
+            .iter()
+            .find(|c| c.name == "peak motor speed")
+            .unwrap()
+            .limit
+    };
+    assert!(speed(&envelope) < speed(&nominal));
+    assert_eq!(p.operating[envelope.constraints[4].at].voltage, 250.0);
+    // the nominal scope is the design point only
+    let p_nom = sizing::problem_in(&req, c, f, GearType::Spur, Scope::Nominal).unwrap();
+    assert_eq!(p_nom.operating, p.operating[..1].to_vec());
 }

@@ -135,6 +135,7 @@ pub fn actuator() -> Result<Actuator, ExchangeError> {
         &gear,
         &brake,
         &motor,
+        &problem.operating,
     );
     let candidate = Candidate {
         screw,

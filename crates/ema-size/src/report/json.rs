@@ -17,8 +17,10 @@ use serde_json::{Map, Value};
 use std::collections::BTreeMap;
 
 /// The version of report.json's layout; a reader refuses another. 1: the first typed layout
-/// (the keys of the untyped writer before it, plus `schema_version`).
-pub const SCHEMA_VERSION: u32 = 1;
+/// (the keys of the untyped writer before it, plus `schema_version`). 2: `case.envelope`,
+/// `case.small_signal`, and `verification.scope`, `.envelope[]`, `.small_signal`,
+/// `.frequency`, each check's `condition` (issue 7).
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// report.json: one typed document, written by [`Report::new`] and read back by the
 /// workbench ([`crate::workbench::target`]). Keys: `schema_version`, `tool`, `gear_type`,

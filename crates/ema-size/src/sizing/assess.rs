@@ -2,6 +2,14 @@
 //! demand along the reference motion (stage 5's required torque and speed), the mass, and the
 //! constraints of the brief, plus the brake's holding torque. The same function serves the continuous optimum and the
 //! real catalogue combinations, so the snap penalty compares like with like.
+//!
+//! The demand is evaluated at every operating point of the sizing ([`Operating`]: the
+//! design point, and under the envelope scope the temperature and voltage extremes of the
+//! case's `[envelope]`), with the model's temperature laws: the grease drag of the rod seal
+//! and of the screw (`(ν(T)/ν(T_ref))^(2/3)`, largest cold), the torque constant of the
+//! magnets (K_T(T), largest cold: more back-EMF) and the winding resistance (R(T), largest
+//! hot); each constraint is taken at its worst point (cold friction for the torque, the low
+//! bus voltage for the speed), the peak current at its largest.
 
 use super::brake::{self, Brake};
 use super::gear::Gear;
@@ -10,6 +18,7 @@ use super::motor::Motor;
 use super::reference::Reference;
 use super::screw::Screw;
 use crate::requirements::Requirements;
+use crate::sizing::outcome::Scope;
 
 /// Engineering assumption: the rod and rod end weigh 1 kg beyond the nut (as the baseline).
 pub const ROD_MASS: f64 = 1.0;
@@ -18,6 +27,69 @@ pub const ROD_MASS: f64 = 1.0;
 /// verification simulation (1.7× on the baseline).
 pub const STEP_LOAD_AMPLIFICATION: f64 = 2.0;
 
+/// One operating point of the sizing constraints, with the factors of the model's
+/// temperature laws there (the FMU's default friction and motor coefficients, which the
+/// stamped design keeps: `sizing::stamp`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Operating {
+    /// K.
+    pub temperature: f64,
+    /// V.
+    pub voltage: f64,
+    /// Rod seal Coulomb friction at this temperature (N).
+    pub seal_friction: f64,
+    /// Viscous drag of the screw at this temperature (N·m·s/rad, on the screw shaft).
+    pub screw_viscous: f64,
+    /// K_T(T)/K_T(20 °C).
+    pub kt_factor: f64,
+    /// R(T)/R(20 °C).
+    pub resistance_factor: f64,
+}
+
+impl Operating {
+    /// The point (`temperature` K, `voltage` V) with the laws of `ema::model` at the FMU's
+    /// default coefficients.
+    pub fn new(temperature: f64, voltage: f64) -> Operating {
+        use ema::model::elements::friction::Grease;
+        use ema::model::elements::motor::RESISTANCE_REFERENCE_TEMPERATURE as T20;
+        let p = ema::model::variables::Parameters::default();
+        let drag = Grease::new(p.grease_viscosity_40, p.grease_viscosity_100)
+            .map(|g| g.drag_factor(temperature, p.friction_ref_temperature))
+            .unwrap_or(1.0);
+        Operating {
+            temperature,
+            voltage,
+            seal_friction: p.seal_friction * drag,
+            screw_viscous: p.screw_viscous_friction * drag,
+            kt_factor: 1.0 + p.motor_magnet_temp_coeff * (temperature - T20),
+            resistance_factor: 1.0 + p.motor_resistance_temp_coeff * (temperature - T20),
+        }
+    }
+
+    /// The operating points of case `req` in `scope`: the design point, and under the
+    /// envelope every (temperature, voltage) pair of its corners.
+    pub fn points(req: &Requirements, scope: Scope) -> Vec<Operating> {
+        match scope {
+            Scope::Nominal => vec![Operating::new(req.temperature, req.supply_voltage)],
+            Scope::Envelope => req
+                .envelope
+                .operating_points(req)
+                .into_iter()
+                .map(|(t, u)| Operating::new(t, u))
+                .collect(),
+        }
+    }
+
+    /// "-55 °C, 250 V".
+    pub fn describe(&self) -> String {
+        format!(
+            "{} °C, {} V",
+            crate::report::format::sig_trim(self.temperature - 273.15, 5),
+            crate::report::format::sig_trim(self.voltage, 5)
+        )
+    }
+}
+
 /// One constraint `value ≤ limit`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Constraint {
@@ -25,6 +97,8 @@ pub struct Constraint {
     pub value: f64,
     pub limit: f64,
     pub unit: &'static str,
+    /// Index of the operating point (of those assessed) where it is worst.
+    pub at: usize,
 }
 
 impl Constraint {
@@ -62,7 +136,9 @@ impl Assessment {
     }
 }
 
-/// Assesses a candidate.
+/// Assesses a candidate at every operating point of `points` (at least one): each
+/// constraint and each peak at its worst point.
+#[allow(clippy::too_many_arguments)]
 pub fn assess(
     req: &Requirements,
     g: &Geometry,
@@ -71,6 +147,45 @@ pub fn assess(
     gear: &Gear,
     brake: &Brake,
     motor: &Motor,
+    points: &[Operating],
+) -> Assessment {
+    let mut worst: Option<Assessment> = None;
+    for (k, o) in points.iter().enumerate() {
+        let a = assess_at(req, g, reference, screw, gear, brake, motor, o, k);
+        let Some(w) = worst.as_mut() else {
+            worst = Some(a);
+            continue;
+        };
+        for (wc, c) in w.constraints.iter_mut().zip(a.constraints) {
+            if c.slack() < wc.slack() {
+                *wc = c;
+            }
+        }
+        w.peak_motor_torque = w.peak_motor_torque.max(a.peak_motor_torque);
+        w.peak_motor_speed = w.peak_motor_speed.max(a.peak_motor_speed);
+        w.peak_pinion_torque = w.peak_pinion_torque.max(a.peak_pinion_torque);
+        w.peak_gear_torque = w.peak_gear_torque.max(a.peak_gear_torque);
+        w.peak_screw_force = w.peak_screw_force.max(a.peak_screw_force);
+        if a.peak_current > w.peak_current {
+            w.peak_current = a.peak_current;
+            w.objective = a.objective;
+        }
+    }
+    worst.expect("at least one operating point")
+}
+
+/// Assesses a candidate at operating point `o` (index `at`).
+#[allow(clippy::too_many_arguments)]
+fn assess_at(
+    req: &Requirements,
+    g: &Geometry,
+    reference: &Reference,
+    screw: &Screw,
+    gear: &Gear,
+    brake: &Brake,
+    motor: &Motor,
+    o: &Operating,
+    at: usize,
 ) -> Assessment {
     let r = gear.ratio();
     let n_total = r / screw.ratio; // motor rad per rod m
@@ -82,11 +197,15 @@ pub fn assess(
     // end (smallest arm: largest rod force); the worse of the two
     let demand = |arm: f64| {
         let rod_accel = arm * reference.accel;
+        // the seal rubs at the rod, the grease drags the screw at the slew's speed
+        let screw_speed = arm * reference.rate / screw.ratio;
         let rod_force = req.hinge_moment.abs() / arm
             + rod_mass * rod_accel
-            + req.surface_inertia * reference.accel / arm;
-        let screw_torque =
-            rod_force * screw.ratio / screw.efficiency + j_screw_shaft * rod_accel / screw.ratio;
+            + req.surface_inertia * reference.accel / arm
+            + o.seal_friction;
+        let screw_torque = rod_force * screw.ratio / screw.efficiency
+            + j_screw_shaft * rod_accel / screw.ratio
+            + o.screw_viscous * screw_speed;
         let motor_accel = rod_accel * n_total;
         let pinion_torque = screw_torque / (r * gear.efficiency);
         let motor_torque = pinion_torque + j_motor_shaft * motor_accel;
@@ -103,10 +222,10 @@ pub fn assess(
         .max(s_end)
         .max(peak_pinion_torque * r * gear.efficiency)
         .max(STEP_LOAD_AMPLIFICATION * g.rod_force * screw.ratio);
-    let kt = motor.torque_constant();
+    let kt = motor.torque_constant() * o.kt_factor;
     let peak_current = peak_motor_torque / kt;
     let peak_motor_speed = req.max_rate * g.arm_max * n_total;
-    let electrical_limit = (req.supply_voltage - motor.resistance * peak_current) / kt;
+    let electrical_limit = (o.voltage - motor.resistance * o.resistance_factor * peak_current) / kt;
     let peak_screw_force = STEP_LOAD_AMPLIFICATION * g.rod_force;
     // gear backlash referred to the surface (worst arm); the screw is pre-loaded (no play)
     let free_play = gear.backlash / gear.gear_radius() * screw.ratio / g.arm_min;
@@ -118,42 +237,49 @@ pub fn assess(
             value: peak_screw_force,
             limit: screw.static_load,
             unit: "N",
+            at,
         },
         Constraint {
             name: "peak pinion torque",
             value: peak_pinion_torque,
             limit: gear.pinion_torque_rating,
             unit: "N.m",
+            at,
         },
         Constraint {
             name: "peak gear torque",
             value: peak_gear_torque,
             limit: gear.gear_torque_rating,
             unit: "N.m",
+            at,
         },
         Constraint {
             name: "peak motor torque",
             value: peak_motor_torque,
             limit: motor.peak_torque,
             unit: "N.m",
+            at,
         },
         Constraint {
             name: "peak motor speed",
             value: peak_motor_speed,
             limit: electrical_limit.max(1e-9),
             unit: "rad/s",
+            at,
         },
         Constraint {
             name: "free play at the surface",
             value: free_play,
             limit: req.free_play,
             unit: "rad",
+            at,
         },
         Constraint {
             name: "brake holding torque",
             value: brake_needed,
             limit: brake.holding_torque.max(1e-9),
             unit: "N.m",
+            at,
         },
     ];
     let mass = motor.mass + brake.mass + gear.mass() + screw.mass();

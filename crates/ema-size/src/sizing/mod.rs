@@ -30,7 +30,7 @@ use crate::catalog::{Catalogs, GearType};
 use crate::error::SimulationError;
 use crate::requirements::Requirements;
 use optimize::{Bounds, Problem};
-use outcome::{Component, ComponentKind, Design, SizingOutcome, SnapPenalty};
+use outcome::{Component, ComponentKind, Design, Scope, SizingOutcome, SnapPenalty};
 
 /// Why sizing stopped.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -113,12 +113,25 @@ fn bounds(c: &Catalogs, gear_type: GearType) -> Result<(Bounds, f64, (f64, f64))
     ))
 }
 
-/// The continuous problem of stages 1–5 for one gear type.
+/// The continuous problem of stages 1–5 for one gear type, its constraints over the whole
+/// envelope ([`problem_in`] with [`Scope::Envelope`]).
 pub fn problem<'a>(
     req: &'a Requirements,
     c: &Catalogs,
     fits: &'a Fits,
     gear_type: GearType,
+) -> Result<Problem<'a>, SizingError> {
+    problem_in(req, c, fits, gear_type, Scope::Envelope)
+}
+
+/// The continuous problem of stages 1–5 for one gear type, its constraints at the
+/// operating points of `scope`.
+pub fn problem_in<'a>(
+    req: &'a Requirements,
+    c: &Catalogs,
+    fits: &'a Fits,
+    gear_type: GearType,
+    scope: Scope,
 ) -> Result<Problem<'a>, SizingError> {
     let gear_fits = fits.gear(gear_type).ok_or_else(|| {
         SizingError::Input(format!(
@@ -135,17 +148,21 @@ pub fn problem<'a>(
         pinion_teeth,
         bounds,
         winding,
+        operating: assess::Operating::points(req, scope),
     })
 }
 
-/// Sizes the actuator for one gear type: continuous optimum, snap, stamp, verification.
+/// Sizes the actuator for one gear type: continuous optimum, snap, stamp, verification, all
+/// in `scope`; the next real combination is verified when one fails (up to
+/// [`VERIFY_ATTEMPTS`]).
 pub fn size_gear_type(
     req: &Requirements,
     c: &Catalogs,
     fits: &Fits,
     gear_type: GearType,
+    scope: Scope,
 ) -> Result<Design, SizingError> {
-    let problem = problem(req, c, fits, gear_type)?;
+    let problem = problem_in(req, c, fits, gear_type, scope)?;
     let (_, continuous_assessment, continuous) = optimize::optimise(&problem);
     let candidates = snap::candidates(&problem, c, gear_type);
     if candidates.is_empty() {
@@ -153,16 +170,21 @@ pub fn size_gear_type(
         return Err(SizingError::Infeasible {
             constraint: binding.name.to_string(),
             detail: format!(
-                "no combination of catalogue items meets the constraints ({gear_type}); at the \
-                 continuous optimum it is {:.4e} {} against a limit of {:.4e} {}",
-                binding.value, binding.unit, binding.limit, binding.unit
+                "no combination of catalogue items meets the constraints ({gear_type}, {scope} \
+                 scope); at the continuous optimum it is {:.4e} {} against a limit of {:.4e} {} \
+                 at {}",
+                binding.value,
+                binding.unit,
+                binding.limit,
+                binding.unit,
+                problem.operating[binding.at].describe()
             ),
         });
     }
     let mut first_failure = None;
     for cand in candidates.iter().take(VERIFY_ATTEMPTS) {
         let params = stamp::parameters(req, cand)?;
-        let (verification, run) = verify::verify(req, cand, &params)?;
+        let (verification, run) = verify::verify_in(req, cand, &params, scope)?;
         let design = Design {
             gear_type,
             components: components(cand, &verification, &problem),
@@ -271,13 +293,24 @@ pub fn components(c: &snap::Candidate, v: &outcome::Verification, p: &Problem) -
         .collect()
 }
 
-/// Sizes every gear type of the case and picks the lightest design that passes verification
-/// (the lightest of all when none passes; its failed checks say why).
+/// Sizes every gear type of the case for its whole envelope ([`size_in`] with
+/// [`Scope::Envelope`]).
 pub fn size(req: &Requirements, c: &Catalogs, fits: &Fits) -> Result<SizingOutcome, SizingError> {
+    size_in(req, c, fits, Scope::Envelope)
+}
+
+/// Sizes every gear type of the case in `scope` and picks the lightest design that passes
+/// verification (the lightest of all when none passes; its failed checks say why).
+pub fn size_in(
+    req: &Requirements,
+    c: &Catalogs,
+    fits: &Fits,
+    scope: Scope,
+) -> Result<SizingOutcome, SizingError> {
     let mut alternatives = Vec::new();
     let mut last_error = None;
     for &t in &req.gear_types {
-        match size_gear_type(req, c, fits, t) {
+        match size_gear_type(req, c, fits, t, scope) {
             Ok(d) => alternatives.push(d),
             Err(e @ SizingError::Input(_)) => return Err(e),
             Err(e) => last_error = Some(e),

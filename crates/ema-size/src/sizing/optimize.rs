@@ -4,7 +4,7 @@
 //! crate, a translation of NLopt's). The search runs on ln x (the variables span decades)
 //! from several starting points; the best feasible optimum wins.
 
-use super::assess::{Assessment, assess};
+use super::assess::{Assessment, Operating, assess};
 use super::brake::{self, Brake};
 use super::gear::Gear;
 use super::geometry::Geometry;
@@ -51,6 +51,8 @@ pub struct Problem<'a> {
     /// exist for a frame of that torque (K_T grows with the turns, frames scale as √T at a
     /// given voltage). Without it the optimum picks a winding no maker offers.
     pub winding: (f64, f64),
+    /// Where the constraints are evaluated, each at its worst ([`Operating::points`]).
+    pub operating: Vec<Operating>,
 }
 
 /// K_T/√T_CS of a motor, the winding figure bounded by [`Problem::winding`].
@@ -78,6 +80,7 @@ pub fn evaluate(p: &Problem, x: &[f64]) -> Assessment {
         &gear,
         &brake,
         &motor,
+        &p.operating,
     )
 }
 

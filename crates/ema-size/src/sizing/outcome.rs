@@ -209,6 +209,10 @@ pub struct Check {
     /// How far from the limit, relative to it (positive = inside).
     #[serde(deserialize_with = "nan_if_null")]
     pub margin: f64,
+    /// Where the value was found: the operating condition or small step of the verification
+    /// it is the worst of ("-55 °C, 250 V, 100 % load opposing"); empty for a single run.
+    #[serde(default)]
+    pub condition: String,
 }
 
 /// Judges `value` against `limit` under `relation`: whether it passes and its margin
@@ -233,7 +237,14 @@ impl Check {
             relation,
             pass,
             margin,
+            condition: String::new(),
         }
+    }
+
+    /// The same check, found in `condition`.
+    pub fn at(mut self, condition: &str) -> Check {
+        self.condition = condition.to_string();
+        self
     }
 }
 
@@ -247,6 +258,8 @@ pub struct Unmet {
     pub limit: f64,
     /// Relative to the limit (negative: outside).
     pub margin: f64,
+    /// Where (an operating condition of the verification); empty for a single run.
+    pub condition: String,
 }
 
 impl From<&Check> for Unmet {
@@ -258,6 +271,7 @@ impl From<&Check> for Unmet {
             relation: c.relation,
             limit: c.limit,
             margin: c.margin,
+            condition: c.condition.clone(),
         }
     }
 }
@@ -273,7 +287,11 @@ impl fmt::Display for Unmet {
             self.relation,
             self.limit,
             -100.0 * self.margin
-        )
+        )?;
+        if !self.condition.is_empty() {
+            write!(f, " at {}", self.condition)?;
+        }
+        Ok(())
     }
 }
 
@@ -289,9 +307,10 @@ fn list(unmet: &[Unmet]) -> String {
 /// much.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VerificationError {
-    /// The sized design fails its verification simulation.
-    #[error("the chosen design fails verification: {}", list(.0))]
-    Design(Vec<Unmet>),
+    /// The sized design fails its verification simulation: every unmet check, the worst
+    /// (most negative margin) first, each with the condition it is worst in.
+    #[error("the chosen design fails verification ({scope}); worst: {}", list(.unmet))]
+    Design { scope: Scope, unmet: Vec<Unmet> },
     /// A workbench run (`simulate --check`) misses a requirement or a rating.
     #[error("requirements not met: {}", list(.0))]
     Run(Vec<Unmet>),
@@ -307,6 +326,144 @@ pub enum VerificationError {
         failing: usize,
         report: std::path::PathBuf,
     },
+}
+
+/// Where a design is sized and verified.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Scope {
+    /// Every corner of the case's `[envelope]` (the constraints at their worst operating
+    /// point), plus the small steps and the frequency response of `[small_signal]`.
+    #[serde(rename = "envelope")]
+    Envelope,
+    /// The design point only (the published method): the case step at the `[environment]`
+    /// temperature and the `[supply]` voltage.
+    #[serde(rename = "nominal")]
+    Nominal,
+}
+
+impl Scope {
+    /// "envelope", "nominal".
+    pub fn name(self) -> &'static str {
+        match self {
+            Scope::Envelope => "envelope",
+            Scope::Nominal => "nominal",
+        }
+    }
+
+    /// For people: what was verified.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Scope::Envelope => {
+                "the whole qualification envelope: the large step in every corner of \
+                 [envelope], the small steps and the frequency response of [small_signal]"
+            }
+            Scope::Nominal => {
+                "the design point only (the published method, --nominal): the case step at \
+                 the [environment] temperature and the [supply] voltage"
+            }
+        }
+    }
+}
+
+impl fmt::Display for Scope {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The large step in one operating condition (report.json `verification.envelope[]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConditionResult {
+    /// "-55 °C, 250 V, 100 % load opposing".
+    pub name: String,
+    pub temperature_k: f64,
+    pub voltage_v: f64,
+    /// Signed fraction of the case hinge moment: > 0 opposing, < 0 aiding.
+    pub load_fraction: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub settling_time_s: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub overshoot: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub steady_state_error: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub max_rate_deg_s: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub avg_rate_deg_s: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub peak_motor_torque_nm: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub peak_motor_current_a: f64,
+    /// The response requirements and the ratings in this condition.
+    pub checks: Vec<Check>,
+    pub pass: bool,
+}
+
+/// One small step (report.json `verification.small_signal.steps[]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SmallStep {
+    /// "0.5° step from 15°".
+    pub name: String,
+    pub start_deg: f64,
+    pub amplitude_deg: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub overshoot: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub settling_time_s: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub steady_state_error: f64,
+    /// Half the peak-to-peak of θ over the end of the run (deg).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub limit_cycle_deg: f64,
+    pub checks: Vec<Check>,
+    pub pass: bool,
+}
+
+/// The small steps (report.json `verification.small_signal`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SmallSignalResult {
+    /// The condition they run in: the design point, no load.
+    pub condition: String,
+    pub steps: Vec<SmallStep>,
+    pub pass: bool,
+}
+
+/// One point of the frequency response (report.json `verification.frequency.points[]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrequencyPoint {
+    pub frequency_hz: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub gain_db: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub phase_deg: f64,
+    /// Fraction of the fitted samples with a demand at its limit (0: small-signal).
+    pub saturated: f64,
+}
+
+/// The closed-loop frequency response (report.json `verification.frequency`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrequencyResult {
+    /// The condition it runs in: the design point, no load.
+    pub condition: String,
+    pub amplitude_deg: f64,
+    pub points: Vec<FrequencyPoint>,
+    /// Largest gain, dB re the command (a position servo's static gain is 1: 0 dB).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub resonance_peak_db: f64,
+    #[serde(deserialize_with = "nan_if_null")]
+    pub resonance_frequency_hz: f64,
+    /// −3 dB bandwidth; `null` when not reached in the range.
+    pub bandwidth_hz: Option<f64>,
+    /// Phase lag at 1 Hz (deg, positive = lag); `null` when 1 Hz is outside the range.
+    pub phase_lag_at_1hz_deg: Option<f64>,
+    /// The resonance peak against the `[small_signal]` limit.
+    pub check: Check,
+    pub pass: bool,
 }
 
 /// The verification of a design by simulation of the bond-graph model.
@@ -331,7 +488,26 @@ pub struct Verification {
     pub peak_supply_power_w: f64,
     #[serde(deserialize_with = "nan_if_null")]
     pub peak_supply_current_a: f64,
-    /// Every response requirement and every component rating.
+    /// Every response requirement and every component rating at its worst over the
+    /// conditions verified (`condition` says where), then the small-signal limits.
     pub checks: Vec<Check>,
     pub pass: bool,
+    /// Where the design was verified (and sized).
+    pub scope: Scope,
+    /// The large step in every condition, the design point first (whose figures are the
+    /// ones above).
+    pub envelope: Vec<ConditionResult>,
+    /// The small steps; `null` under [`Scope::Nominal`].
+    pub small_signal: Option<SmallSignalResult>,
+    /// The frequency response; `null` under [`Scope::Nominal`].
+    pub frequency: Option<FrequencyResult>,
+}
+
+impl Verification {
+    /// The unmet checks, the worst (most negative margin) first.
+    pub fn unmet(&self) -> Vec<Unmet> {
+        let mut failing: Vec<&Check> = self.checks.iter().filter(|c| !c.pass).collect();
+        failing.sort_by(|a, b| a.margin.total_cmp(&b.margin));
+        failing.into_iter().map(Unmet::from).collect()
+    }
 }

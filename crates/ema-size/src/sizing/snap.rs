@@ -83,6 +83,7 @@ pub fn ranked(p: &Problem, c: &Catalogs, gear_type: GearType, keep: usize) -> Ve
                     gear,
                     &brakes[bi],
                     motor,
+                    &p.operating,
                 );
                 if a.feasible() {
                     found.push((a.objective, a.peak_current, si, gi, bi, mi));
@@ -99,7 +100,16 @@ pub fn ranked(p: &Problem, c: &Catalogs, gear_type: GearType, keep: usize) -> Ve
         .map(|(_, _, si, gi, bi, mi)| {
             let (screw, gear, brake, motor) = (&screws[si], &gears[gi], &brakes[bi], &motors[mi]);
             Candidate {
-                assessment: assess(p.req, &p.geometry, &p.reference, screw, gear, brake, motor),
+                assessment: assess(
+                    p.req,
+                    &p.geometry,
+                    &p.reference,
+                    screw,
+                    gear,
+                    brake,
+                    motor,
+                    &p.operating,
+                ),
                 screw: screw.clone(),
                 gear: gear.clone(),
                 brake: brake.clone(),

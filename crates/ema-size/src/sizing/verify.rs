@@ -1,45 +1,72 @@
 //! Verification: the chosen actuator is simulated with the bond-graph model (in process, the
-//! same code as the FMU) on the case's step command and step load; every response requirement
-//! and every component's peak load is checked against its limit.
+//! same code as the FMU) and every response requirement and every component's peak load is
+//! checked against its limit — by the §6.1 figures of [`crate::analysis::step_figures`].
+//!
+//! Under [`Scope::Envelope`] (the default) it simulates, in parallel (rayon):
+//! - the case's large step (0 → `step` with the hinge-moment step) in every condition of
+//!   [`crate::requirements::Envelope::corners`]: the design point, the temperature and
+//!   voltage extremes, every load fraction opposing and aiding;
+//! - every small step of `[small_signal]` (each amplitude from each start, at the design
+//!   point with no load): overshoot against its limit, and the sustained oscillation left at
+//!   the end of the run (half the peak-to-peak of θ over the last [`LIMIT_CYCLE_WINDOW`])
+//!   against the limit-cycle amplitude. A step from a start other than 0 holds the start for
+//!   [`HOLD`] first (the model starts at rest at 0), and is judged from there;
+//! - the closed-loop frequency response (`crate::workbench::freq`, sine dwell at
+//!   `frequency_amplitude` over [`FREQUENCIES`], design point, no load): its resonance peak
+//!   (the largest gain, in dB re the command: the static gain of a position servo is 1, 0 dB)
+//!   against the limit; the −3 dB bandwidth and the phase lag at 1 Hz are reported.
+//!
+//! Under [`Scope::Nominal`] (the published method) only the case step at the design point.
+//! [`Verification::checks`] holds every check at its worst condition; the design passes when
+//! every one does.
 
 use super::snap::Candidate;
-use crate::analysis::{Run, simulate, step_figures};
+use crate::analysis::{Run, StepFigures, simulate, step_figures};
 use crate::error::SimulationError;
-use crate::requirements::Requirements;
-use crate::sizing::outcome::{Check, Relation, Verification};
-use ema::model::variables::{Inputs, Parameters};
+use crate::requirements::{Condition, Requirements};
+use crate::sizing::outcome::{
+    Check, ConditionResult, FrequencyPoint, FrequencyResult, Relation, Scope, SmallSignalResult,
+    SmallStep, Verification,
+};
+use crate::workbench::freq::{self, FreqSpec};
+use ema::model::variables::{Inputs, Outputs, Parameters};
+use rayon::prelude::*;
 
 /// Communication step of the verification run (s).
 pub const STEP: f64 = 1e-3;
+/// Frequencies of the verification's frequency response (Hz, `A:B:N` log-spaced, 12 % apart):
+/// from 0.5 Hz, where the gain of the servos here is within 0.2 dB of 0 dB, to 20 Hz (−25 dB).
+/// Coarser at the low end than `ema-size freq`'s default, whose 0.1 Hz dwell alone lasts 40 s
+/// simulated; a grid point can miss a sharp peak by some tenths of a dB (the baseline's
+/// 3.12 dB at 3.2 Hz reads 2.89 dB on a 17 % grid).
+pub const FREQUENCIES: &str = "0.5:20:33";
+/// The end of a small step's run over which a sustained oscillation is measured (s).
+/// Engineering choice: several periods of the slowest backlash/friction cycle seen on the
+/// model (tens of ms), short enough to be past the step's settling.
+pub const LIMIT_CYCLE_WINDOW: f64 = 0.3;
+/// How long a small step from a start other than 0 holds the start first (s). Engineering
+/// choice: longer than any settling-time requirement of the cases here (≤ 0.85 s), so the
+/// move from 0 to the start has settled when the step comes.
+pub const HOLD: f64 = 1.0;
 
-fn peak(run: &Run, f: impl Fn(&ema::model::variables::Outputs) -> f64) -> f64 {
+fn peak(run: &Run, f: impl Fn(&Outputs) -> f64) -> f64 {
     run.outputs.iter().map(|o| f(o).abs()).fold(0.0, f64::max)
 }
 
-/// Simulates `params` on the case and checks the result against `req` and the ratings of `c`.
-pub fn verify(
-    req: &Requirements,
-    c: &Candidate,
-    params: &Parameters,
-) -> Result<(Verification, Run), SimulationError> {
-    let inputs = Inputs {
+/// The inputs of the case's large step in condition `c`.
+fn large_step_inputs(req: &Requirements, c: &Condition) -> Inputs {
+    Inputs {
         theta_ref: req.step_command,
-        hinge_moment: req.hinge_moment,
-        supply_voltage: req.supply_voltage,
-        temperature: req.temperature,
+        hinge_moment: c.load_fraction * req.hinge_moment,
+        supply_voltage: c.voltage,
+        temperature: c.temperature,
         ..Inputs::default()
-    };
-    let run = simulate(params, |_| inputs.clone(), req.stop_time, STEP).map_err(SimulationError)?;
-    let f = step_figures(&run, run.outputs[0].theta, req.step_command)
-        .map_err(|e| SimulationError(format!("the case's step response: {e}")))?;
-    let kt = params.motor_stall_torque / params.motor_stall_current;
-    let electrical_limit = req.supply_voltage / kt;
-    let peak_motor_torque = peak(&run, |o| o.motor_torque);
-    let peak_screw_force = peak(&run, |o| o.screw_force);
-    let peak_pinion = peak(&run, |o| o.pinion_torque);
-    let peak_gear = peak(&run, |o| o.gear_torque);
-    let peak_speed = peak(&run, |o| o.motor_speed);
-    let checks = vec![
+    }
+}
+
+/// The response requirements of `[response]` on the figures `f`.
+pub fn response_checks(req: &Requirements, f: &StepFigures) -> Vec<Check> {
+    vec![
         Check::new(
             "settling time (2 %)",
             f.settling_time,
@@ -75,58 +102,356 @@ pub fn verify(
             req.avg_rate.to_degrees(),
             "deg/s",
         ),
+    ]
+}
+
+/// The large step in condition `c`: its figures, peaks and checks, and the run.
+fn large_step(
+    req: &Requirements,
+    cand: &Candidate,
+    params: &Parameters,
+    c: &Condition,
+) -> Result<(ConditionResult, Run), SimulationError> {
+    let inputs = large_step_inputs(req, c);
+    let name = c.describe();
+    let run = simulate(params, |_| inputs.clone(), req.stop_time, STEP)
+        .map_err(|e| SimulationError(format!("the case's step at {name}: {e}")))?;
+    let f = step_figures(&run, run.outputs[0].theta, req.step_command)
+        .map_err(|e| SimulationError(format!("the case's step response at {name}: {e}")))?;
+    let kt = params.motor_stall_torque / params.motor_stall_current;
+    let electrical_limit = c.voltage / kt;
+    let peak_motor_torque = peak(&run, |o| o.motor_torque);
+    let mut checks = response_checks(req, &f);
+    checks.extend([
         Check::new(
             "motor torque vs peak rating",
             peak_motor_torque,
             Relation::AtMost,
-            c.motor.peak_torque,
+            cand.motor.peak_torque,
             "N.m",
         ),
         Check::new(
             "motor speed vs U_S/K_V",
-            peak_speed,
+            peak(&run, |o| o.motor_speed),
             Relation::AtMost,
             electrical_limit,
             "rad/s",
         ),
         Check::new(
             "pinion torque vs rating",
-            peak_pinion,
+            peak(&run, |o| o.pinion_torque),
             Relation::AtMost,
-            c.gear.pinion_torque_rating,
+            cand.gear.pinion_torque_rating,
             "N.m",
         ),
         Check::new(
             "gear torque vs rating",
-            peak_gear,
+            peak(&run, |o| o.gear_torque),
             Relation::AtMost,
-            c.gear.gear_torque_rating,
+            cand.gear.gear_torque_rating,
             "N.m",
         ),
         Check::new(
             "screw force vs static load rating",
-            peak_screw_force,
+            peak(&run, |o| o.screw_force),
             Relation::AtMost,
-            c.screw.static_load,
+            cand.screw.static_load,
             "N",
         ),
-        Check::new(
-            "brake holding torque vs 1.25 x back-driving torque",
-            c.brake.holding_torque,
-            Relation::AtLeast,
-            c.assessment.brake_needed,
-            "N.m",
-        ),
-    ];
-    let pass = checks.iter().all(|c| c.pass);
-    let v = Verification {
+    ]);
+    let checks: Vec<Check> = checks.into_iter().map(|k| k.at(&name)).collect();
+    let result = ConditionResult {
+        pass: checks.iter().all(|k| k.pass),
+        name,
+        temperature_k: c.temperature,
+        voltage_v: c.voltage,
+        load_fraction: c.load_fraction,
         settling_time_s: f.settling_time,
         overshoot: f.overshoot,
         steady_state_error: f.steady_state_error,
         max_rate_deg_s: f.max_rate.to_degrees(),
         avg_rate_deg_s: f.avg_rate.to_degrees(),
         peak_motor_torque_nm: peak_motor_torque,
-        peak_screw_force_n: peak_screw_force,
+        peak_motor_current_a: peak(&run, |o| o.motor_current),
+        checks,
+    };
+    Ok((result, run))
+}
+
+/// The run of a small step of `amplitude` from `start` (rad) at the design point, no load:
+/// the start held for [`HOLD`] when it is not 0, then the step; returned from the step on
+/// (times from 0), `req.stop_time` long.
+pub fn small_step_run(
+    req: &Requirements,
+    params: &Parameters,
+    start: f64,
+    amplitude: f64,
+) -> Result<Run, String> {
+    let hold = if start == 0.0 { 0.0 } else { HOLD };
+    let inputs = |t: f64| Inputs {
+        theta_ref: if t < hold - 0.5 * STEP {
+            start
+        } else {
+            start + amplitude
+        },
+        hinge_moment: 0.0,
+        supply_voltage: req.supply_voltage,
+        temperature: req.temperature,
+        ..Inputs::default()
+    };
+    let run = simulate(params, inputs, hold + req.stop_time, STEP)?;
+    let skip = (hold / STEP).round() as usize;
+    Ok(Run {
+        time: run.time[skip..].iter().map(|t| t - hold).collect(),
+        outputs: run.outputs[skip..].to_vec(),
+    })
+}
+
+/// Half the peak-to-peak of θ over the last [`LIMIT_CYCLE_WINDOW`] of `run` (rad).
+pub fn limit_cycle(run: &Run) -> f64 {
+    let end = run.time.last().copied().unwrap_or(0.0);
+    let (lo, hi) = run
+        .time
+        .iter()
+        .zip(&run.outputs)
+        .filter(|(t, _)| **t >= end - LIMIT_CYCLE_WINDOW - 1e-12)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, o)| {
+            (lo.min(o.theta), hi.max(o.theta))
+        });
+    0.5 * (hi - lo)
+}
+
+fn small_step(
+    req: &Requirements,
+    params: &Parameters,
+    start: f64,
+    amplitude: f64,
+) -> Result<SmallStep, SimulationError> {
+    let name = format!(
+        "{}° step from {}°",
+        crate::report::format::sig_trim(amplitude.to_degrees(), 4),
+        crate::report::format::sig_trim(start.to_degrees(), 4)
+    );
+    let run = small_step_run(req, params, start, amplitude)
+        .map_err(|e| SimulationError(format!("the {name}: {e}")))?;
+    let f = step_figures(&run, run.outputs[0].theta, start + amplitude)
+        .map_err(|e| SimulationError(format!("the {name}: {e}")))?;
+    let cycle = limit_cycle(&run);
+    let s = &req.small_signal;
+    let checks = vec![
+        Check::new(
+            "small-step overshoot",
+            f.overshoot * 100.0,
+            Relation::Below,
+            s.overshoot * 100.0,
+            "%",
+        )
+        .at(&name),
+        Check::new(
+            "limit cycle (half peak-to-peak)",
+            cycle.to_degrees(),
+            Relation::AtMost,
+            s.limit_cycle.to_degrees(),
+            "deg",
+        )
+        .at(&name),
+    ];
+    Ok(SmallStep {
+        pass: checks.iter().all(|k| k.pass),
+        name,
+        start_deg: start.to_degrees(),
+        amplitude_deg: amplitude.to_degrees(),
+        overshoot: f.overshoot,
+        settling_time_s: f.settling_time,
+        steady_state_error: f.steady_state_error,
+        limit_cycle_deg: cycle.to_degrees(),
+        checks,
+    })
+}
+
+/// "20 °C, 270 V, no load": where the small-signal runs are made.
+fn small_signal_condition(req: &Requirements) -> String {
+    Condition {
+        load_fraction: 0.0,
+        ..Condition::design_point(req)
+    }
+    .describe()
+}
+
+/// The frequency response at the design point, no load, and its resonance-peak check.
+pub fn frequency(
+    req: &Requirements,
+    params: &Parameters,
+) -> Result<FrequencyResult, SimulationError> {
+    let spec = FreqSpec {
+        amplitude: req.small_signal.frequency_amplitude,
+        frequencies: freq::parse_frequencies(FREQUENCIES).expect("the grid parses"),
+    };
+    let r = freq::response(params, req, &spec, 0.0).map_err(|e| match e {
+        freq::FreqError::Simulation(s) => {
+            SimulationError(format!("the frequency response: {}", s.0))
+        }
+        freq::FreqError::Spec(o) => SimulationError(format!("the frequency response: {o}")),
+    })?;
+    let points: Vec<FrequencyPoint> = r
+        .points
+        .iter()
+        .map(|p| FrequencyPoint {
+            frequency_hz: p.frequency,
+            gain_db: p.gain_db,
+            phase_deg: p.phase_deg,
+            saturated: p.saturated,
+        })
+        .collect();
+    let (peak, at) = resonance(&points);
+    let condition = small_signal_condition(req);
+    let check = Check::new(
+        "resonance peak",
+        peak,
+        Relation::AtMost,
+        req.small_signal.resonance_peak_db,
+        "dB",
+    )
+    .at(&condition);
+    Ok(FrequencyResult {
+        condition,
+        amplitude_deg: req.small_signal.frequency_amplitude.to_degrees(),
+        resonance_peak_db: peak,
+        resonance_frequency_hz: at,
+        bandwidth_hz: r.bandwidth_hz,
+        phase_lag_at_1hz_deg: r.phase_at_1hz_deg.map(|p| -p),
+        pass: check.pass,
+        check,
+        points,
+    })
+}
+
+/// The resonance peak of a frequency response: the largest gain (dB re the command) and its
+/// frequency (Hz); NaN for no points.
+pub fn resonance(points: &[FrequencyPoint]) -> (f64, f64) {
+    points.iter().fold((f64::NAN, f64::NAN), |(best, at), p| {
+        if best.is_nan() || p.gain_db > best {
+            (p.gain_db, p.frequency_hz)
+        } else {
+            (best, at)
+        }
+    })
+}
+
+/// Every check of `groups` at its worst: for each check name (in first-seen order) the one
+/// with the smallest margin (a NaN margin is worst: a figure that could not be computed).
+pub fn worst_checks<'a>(groups: impl IntoIterator<Item = &'a [Check]>) -> Vec<Check> {
+    let mut out: Vec<Check> = Vec::new();
+    let key = |c: &Check| {
+        if c.margin.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            c.margin
+        }
+    };
+    for c in groups.into_iter().flatten() {
+        match out.iter_mut().find(|w| w.name == c.name) {
+            Some(w) if key(c) < key(w) => *w = c.clone(),
+            Some(_) => {}
+            None => out.push(c.clone()),
+        }
+    }
+    out
+}
+
+/// Verifies `params` (the stamped candidate `c`) on case `req` over its whole envelope
+/// ([`verify_in`] with [`Scope::Envelope`]).
+pub fn verify(
+    req: &Requirements,
+    c: &Candidate,
+    params: &Parameters,
+) -> Result<(Verification, Run), SimulationError> {
+    verify_in(req, c, params, Scope::Envelope)
+}
+
+/// Simulates `params` in the conditions of `scope` (module doc) and checks the results
+/// against `req` and the ratings of `c`; the run returned is the design point's.
+pub fn verify_in(
+    req: &Requirements,
+    c: &Candidate,
+    params: &Parameters,
+    scope: Scope,
+) -> Result<(Verification, Run), SimulationError> {
+    let conditions = match scope {
+        Scope::Envelope => req.envelope.corners(req),
+        Scope::Nominal => vec![Condition::design_point(req)],
+    };
+    let steps: Vec<(f64, f64)> = match scope {
+        Scope::Envelope => req
+            .small_signal
+            .step_starts
+            .iter()
+            .flat_map(|&s| {
+                req.small_signal
+                    .step_amplitudes
+                    .iter()
+                    .map(move |&a| (s, a))
+            })
+            .collect(),
+        Scope::Nominal => Vec::new(),
+    };
+    // the large steps, the small steps and the frequency response, all in parallel
+    let (large, (small, frequency)) = rayon::join(
+        || {
+            conditions
+                .par_iter()
+                .map(|k| large_step(req, c, params, k))
+                .collect::<Result<Vec<_>, _>>()
+        },
+        || {
+            rayon::join(
+                || {
+                    steps
+                        .par_iter()
+                        .map(|&(s, a)| small_step(req, params, s, a))
+                        .collect::<Result<Vec<_>, _>>()
+                },
+                || match scope {
+                    Scope::Envelope => frequency(req, params).map(Some),
+                    Scope::Nominal => Ok(None),
+                },
+            )
+        },
+    );
+    let mut large = large?;
+    let (small, frequency) = (small?, frequency?);
+    let run = std::mem::take(&mut large[0].1);
+    let envelope: Vec<ConditionResult> = large.into_iter().map(|(r, _)| r).collect();
+    let design = &envelope[0];
+    let small_signal = (scope == Scope::Envelope).then(|| SmallSignalResult {
+        condition: small_signal_condition(req),
+        pass: small.iter().all(|s| s.pass),
+        steps: small,
+    });
+    let brake = Check::new(
+        "brake holding torque vs 1.25 x back-driving torque",
+        c.brake.holding_torque,
+        Relation::AtLeast,
+        c.assessment.brake_needed,
+        "N.m",
+    );
+    let mut groups: Vec<&[Check]> = envelope.iter().map(|r| r.checks.as_slice()).collect();
+    groups.push(std::slice::from_ref(&brake));
+    if let Some(s) = &small_signal {
+        groups.extend(s.steps.iter().map(|k| k.checks.as_slice()));
+    }
+    if let Some(f) = &frequency {
+        groups.push(std::slice::from_ref(&f.check));
+    }
+    let checks = worst_checks(groups);
+    let v = Verification {
+        settling_time_s: design.settling_time_s,
+        overshoot: design.overshoot,
+        steady_state_error: design.steady_state_error,
+        max_rate_deg_s: design.max_rate_deg_s,
+        avg_rate_deg_s: design.avg_rate_deg_s,
+        peak_motor_torque_nm: design.peak_motor_torque_nm,
+        peak_screw_force_n: peak(&run, |o| o.screw_force),
         peak_supply_power_w: run
             .outputs
             .iter()
@@ -137,8 +462,12 @@ pub fn verify(
             .iter()
             .map(|o| o.supply_current)
             .fold(f64::NEG_INFINITY, f64::max),
+        pass: checks.iter().all(|k| k.pass),
         checks,
-        pass,
+        scope,
+        envelope,
+        small_signal,
+        frequency,
     };
     Ok((v, run))
 }

@@ -25,10 +25,11 @@ use super::target::Target;
 use crate::error::{IoError, SimulationError};
 use crate::report::ReportError;
 use crate::report::chart::{Figure, Line, PALETTE, Panel, write_figure};
+use crate::requirements::Requirements;
 use crate::units::{self, Dimension};
 use ema::model::EmaModel;
 use ema::model::actuator::ix;
-use ema::model::variables::Inputs;
+use ema::model::variables::{Inputs, Parameters};
 use fmi_export::contract::{FmuModel, StepError};
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -163,7 +164,8 @@ pub struct FreqResult {
 
 /// Gain, wrapped phase (rad) and saturated fraction of one sine dwell at `f` Hz.
 fn dwell(
-    target: &Target,
+    params: &Parameters,
+    req: &Requirements,
     amplitude: f64,
     f: f64,
     load: f64,
@@ -178,7 +180,7 @@ fn dwell(
     let w = 2.0 * PI * f;
     let first = transient * per_period;
     let last = periods * per_period; // exclusive: the samples span whole periods
-    let (theta, saturated) = dwell_run(target, amplitude, w, load, stop, step, first)?;
+    let (theta, saturated) = dwell_run(params, req, amplitude, w, load, stop, step, first)?;
     if theta.len() < last {
         return Err(SimulationError(format!(
             "the run has {} samples, fewer than the {last} of the dwell",
@@ -214,8 +216,10 @@ fn dwell(
 /// surface-rate limit, torque demand at the torque limit, or the bridge at full duty).
 ///
 /// The command is held over each step at the sine's value at the step's midpoint.
+#[allow(clippy::too_many_arguments)]
 fn dwell_run(
-    target: &Target,
+    params: &Parameters,
+    req: &Requirements,
     amplitude: f64,
     w: f64,
     load: f64,
@@ -223,9 +227,8 @@ fn dwell_run(
     step: f64,
     count_from: usize,
 ) -> Result<(Vec<f64>, usize), SimulationError> {
-    let req = &target.requirements;
     let command = |t: f64| amplitude * (w * (t + 0.5 * step)).sin();
-    let mut m = EmaModel::with_parameters(target.params.clone());
+    let mut m = EmaModel::with_parameters(params.clone());
     let mut inputs = Inputs {
         theta_ref: command(0.0),
         hinge_moment: load,
@@ -273,6 +276,18 @@ fn dwell_run(
 /// The frequency response of `target` (its case temperature and voltage) under a constant
 /// hinge moment `load` (N·m); the frequencies run in parallel (rayon's global pool).
 pub fn run(target: &Target, spec: &FreqSpec, load: f64) -> Result<FreqResult, FreqError> {
+    response(&target.params, &target.requirements, spec, load)
+}
+
+/// The frequency response of the actuator `params` at the temperature and supply voltage of
+/// case `req`, under a constant hinge moment `load` (N·m), as [`run`] (the sizing
+/// verification's frequency response).
+pub fn response(
+    params: &Parameters,
+    req: &Requirements,
+    spec: &FreqSpec,
+    load: f64,
+) -> Result<FreqResult, FreqError> {
     if !(spec.amplitude > 0.0 && spec.amplitude.is_finite()) {
         return Err(OptionError::new(
             "--amplitude",
@@ -302,7 +317,7 @@ pub fn run(target: &Target, spec: &FreqSpec, load: f64) -> Result<FreqResult, Fr
     let measured: Vec<Result<(f64, f64, f64), SimulationError>> = freqs
         .par_iter()
         .map(|&f| {
-            dwell(target, spec.amplitude, f, load)
+            dwell(params, req, spec.amplitude, f, load)
                 .map_err(|e| SimulationError(format!("at {f} Hz: {}", e.0)))
         })
         .collect();

@@ -41,6 +41,7 @@ impl Row {
             relation,
             limit,
             margin,
+            condition: String::new(),
         })
     }
 
