@@ -244,7 +244,7 @@ fn design(gear_type: GearType, gear_mass: f64, params: Parameters, case: &Requir
     };
     let envelope = vec![
         condition(Condition::design_point(case), 1.0, 1.0),
-        condition(cold, 1.02, 1.02),
+        condition(cold, 1.02, 1.0),
     ];
     let small_name = "0.5° step from 15°";
     let small = SmallStep {
@@ -1084,4 +1084,92 @@ fn reports_of_the_real_rudder_sizing() {
         "{screw:?}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn envelope_small_signal_and_frequency_sections_match_report_json() {
+    let o = outcome();
+    let v = &o.chosen().verification;
+    let md = report_markdown(&o);
+    let j = report_json(&o);
+    assert!(md.contains("scope `envelope`"), "{md}");
+    assert_eq!(j["verification"]["scope"], "envelope");
+    // one envelope row per condition, in the order of report.json, with its figures
+    let rows = table(&md, "| condition |");
+    let conditions = j["verification"]["envelope"].as_array().unwrap();
+    assert_eq!(rows.len(), v.envelope.len());
+    assert_eq!(conditions.len(), v.envelope.len());
+    for ((line, c), jc) in rows.iter().zip(&v.envelope).zip(conditions) {
+        assert!(line.starts_with(&format!("| {} |", c.name)), "{line}");
+        assert_eq!(jc["name"], c.name.as_str());
+        assert_eq!(jc["settling_time_s"].as_f64().unwrap(), c.settling_time_s);
+        let settling = line.split('|').nth(2).unwrap().trim();
+        assert_eq!(settling, format!("{:.3} s", c.settling_time_s), "{line}");
+        assert!(line.ends_with("| PASS |"), "{line}");
+        assert!(line.contains("(26.7 N·m)"), "the motor's rating: {line}");
+    }
+    assert_eq!(
+        rows[1].split('|').nth(1).unwrap().trim(),
+        "-55 °C, 250 V, 100 % load opposing"
+    );
+    // the worst condition of each check is named in report.json
+    let checks = j["verification"]["checks"].as_array().unwrap();
+    let cold = checks
+        .iter()
+        .find(|c| c["condition"] == "-55 °C, 250 V, 100 % load opposing")
+        .expect("a check found at the cold corner");
+    assert_eq!(cold["name"], "settling time (2 %)");
+    // small steps
+    let steps = table(&md, "| step |");
+    assert_eq!(steps.len(), 1);
+    assert!(
+        steps[0].starts_with("| 0.5° step from 15° |"),
+        "{}",
+        steps[0]
+    );
+    assert_eq!(
+        j["verification"]["small_signal"]["steps"][0]["limit_cycle_deg"],
+        0.004
+    );
+    // the frequency response: its figures and points
+    assert!(
+        md.contains("| resonance peak | 1.2 dB at 2 Hz (<= 2 dB) |"),
+        "{md}"
+    );
+    assert!(md.contains("| −3 dB bandwidth | 4.6 Hz |"), "{md}");
+    let f = &j["verification"]["frequency"];
+    assert_eq!(f["resonance_peak_db"], 1.2);
+    assert_eq!(f["bandwidth_hz"], 4.6);
+    assert_eq!(
+        table(&md, "| frequency [Hz] |").len(),
+        f["points"].as_array().unwrap().len()
+    );
+    // it reads back
+    let back = Report::parse(&serde_json::to_string(&j).unwrap()).unwrap();
+    assert_eq!(&back.verification, v);
+}
+
+#[test]
+fn a_nominal_verification_says_so_and_has_no_small_signal_sections() {
+    let mut o = outcome();
+    let v = &mut o.alternatives[0].verification;
+    v.scope = Scope::Nominal;
+    v.envelope.truncate(1);
+    v.small_signal = None;
+    v.frequency = None;
+    let md = report_markdown(&o);
+    assert!(
+        md.contains("scope `nominal`") && md.contains("the published method"),
+        "{md}"
+    );
+    assert_eq!(table(&md, "| condition |").len(), 1);
+    assert_eq!(
+        md.matches("Not verified: the design point only").count(),
+        2,
+        "{md}"
+    );
+    let j = report_json(&o);
+    assert_eq!(j["verification"]["scope"], "nominal");
+    assert!(j["verification"]["small_signal"].is_null());
+    assert!(j["verification"]["frequency"].is_null());
 }

@@ -31,6 +31,9 @@ pub fn report_markdown(outcome: &SizingOutcome) -> String {
     continuous(&mut md, d);
     snap(&mut md, d);
     verification(&mut md, d);
+    envelope(&mut md, d);
+    small_signal(&mut md, d);
+    frequency(&mut md, d);
     comparison(&mut md, outcome);
     plots(&mut md);
     parameters(&mut md, d);
@@ -322,6 +325,14 @@ fn verification(md: &mut String, d: &Design) {
             .unwrap_or_else(|| "—".into()),
         pass_fail(v.pass)
     );
+    let _ = writeln!(
+        md,
+        "Sized and verified over {} (scope `{}`). The figures below are the design point's; \
+         each check is the worst over every condition verified (where: the envelope, \
+         small-signal and frequency-response sections).\n",
+        v.scope.describe(),
+        v.scope.name()
+    );
     let _ = writeln!(md, "| figure | value |");
     let _ = writeln!(md, "|---|---|");
     let figures = [
@@ -380,6 +391,157 @@ fn verification(md: &mut String, d: &Design) {
         md,
         "\nMargin: distance from the limit relative to it, positive inside.\n"
     );
+}
+
+/// "| c | d |" of one condition's check, or "—" when it has none of that name.
+fn check_cell(checks: &[crate::sizing::outcome::Check], name: &str) -> String {
+    checks
+        .iter()
+        .find(|c| c.name == name)
+        .map(|c| {
+            let shown = eng(c.value, &c.unit, &c.name);
+            if c.pass {
+                shown
+            } else {
+                format!("**{shown}**")
+            }
+        })
+        .unwrap_or_else(|| "—".into())
+}
+
+fn envelope(md: &mut String, d: &Design) {
+    let v = &d.verification;
+    let _ = writeln!(
+        md,
+        "## Envelope
+"
+    );
+    let _ = writeln!(
+        md,
+        "The case step in {} condition(s) ({} pass); a value in bold misses its limit.\n",
+        v.envelope.len(),
+        v.envelope.iter().filter(|c| c.pass).count()
+    );
+    let _ = writeln!(
+        md,
+        "| condition | settling time | overshoot | steady-state error | max rate | average rate \
+         15–85 % | peak motor torque (rating) | peak motor current | result |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
+    let rating = d
+        .components
+        .iter()
+        .find(|c| c.kind == crate::sizing::outcome::ComponentKind::Motor)
+        .map(|c| format!(" ({} N·m)", sig(c.rating, 3)))
+        .unwrap_or_default();
+    for c in &v.envelope {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {}{rating} | {} A | {} |",
+            cell(&c.name),
+            check_cell(&c.checks, "settling time (2 %)"),
+            check_cell(&c.checks, "overshoot"),
+            check_cell(&c.checks, "steady-state error"),
+            check_cell(&c.checks, "max deflection rate"),
+            check_cell(&c.checks, "15-85 % average rate"),
+            check_cell(&c.checks, "motor torque vs peak rating"),
+            sig(c.peak_motor_current_a, 3),
+            if c.pass { "PASS" } else { "**FAIL**" }
+        );
+    }
+    let _ = writeln!(md);
+}
+
+fn small_signal(md: &mut String, d: &Design) {
+    let _ = writeln!(md, "## Small-signal quality\n");
+    let Some(s) = &d.verification.small_signal else {
+        let _ = writeln!(
+            md,
+            "Not verified: the design point only (`--nominal`, the published method).\n"
+        );
+        return;
+    };
+    let _ = writeln!(
+        md,
+        "Small steps at {} (a start other than 0 held first); the limit cycle is half the \
+         peak-to-peak of the deflection over the last {} s of the run: **{}**.\n",
+        s.condition,
+        sig(crate::sizing::verify::LIMIT_CYCLE_WINDOW, 3),
+        pass_fail(s.pass)
+    );
+    let _ = writeln!(
+        md,
+        "| step | overshoot | settling time | steady-state error | limit cycle | result |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for k in &s.steps {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} s | {} | {} | {} |",
+            cell(&k.name),
+            check_cell(&k.checks, "small-step overshoot"),
+            sig(k.settling_time_s, 3),
+            pct(k.steady_state_error),
+            check_cell(&k.checks, "limit cycle (half peak-to-peak)"),
+            if k.pass { "PASS" } else { "**FAIL**" }
+        );
+    }
+    let _ = writeln!(md);
+}
+
+fn frequency(md: &mut String, d: &Design) {
+    let _ = writeln!(md, "## Frequency response\n");
+    let Some(f) = &d.verification.frequency else {
+        let _ = writeln!(
+            md,
+            "Not verified: the design point only (`--nominal`, the published method).\n"
+        );
+        return;
+    };
+    let show = |x: Option<f64>, unit: &str| {
+        x.map(|v| format!("{} {unit}", sig(v, 3)))
+            .unwrap_or_else(|| "not reached in the range".into())
+    };
+    let _ = writeln!(
+        md,
+        "Closed-loop response of the deflection to a {}° sine command (sine dwell) at {}: \
+         **{}**.\n",
+        sig(f.amplitude_deg, 3),
+        f.condition,
+        pass_fail(f.pass)
+    );
+    let _ = writeln!(md, "| figure | value |");
+    let _ = writeln!(md, "|---|---|");
+    let _ = writeln!(
+        md,
+        "| resonance peak | {} dB at {} Hz ({} {} dB) |",
+        sig(f.resonance_peak_db, 3),
+        sig(f.resonance_frequency_hz, 3),
+        relation(f.check.relation),
+        sig(f.check.limit, 3)
+    );
+    let _ = writeln!(md, "| −3 dB bandwidth | {} |", show(f.bandwidth_hz, "Hz"));
+    let _ = writeln!(
+        md,
+        "| phase lag at 1 Hz | {} |",
+        show(f.phase_lag_at_1hz_deg, "deg")
+    );
+    let _ = writeln!(
+        md,
+        "\n| frequency [Hz] | gain [dB] | phase [deg] | saturated |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|");
+    for p in &f.points {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            sig(p.frequency_hz, 3),
+            sig(p.gain_db, 3),
+            sig(p.phase_deg, 4),
+            pct(p.saturated)
+        );
+    }
+    let _ = writeln!(md);
 }
 
 fn comparison(md: &mut String, outcome: &SizingOutcome) {
