@@ -1133,10 +1133,10 @@ fn envelope_small_signal_and_frequency_sections_match_report_json() {
     );
     // the frequency response: its figures and points
     assert!(
-        md.contains("| resonance peak | 1.2 dB at 2 Hz (<= 2 dB) |"),
+        md.contains("| resonance peak | 1.20 dB at 2.00 Hz (≤ 2.00 dB) |"),
         "{md}"
     );
-    assert!(md.contains("| −3 dB bandwidth | 4.6 Hz |"), "{md}");
+    assert!(md.contains("| −3 dB bandwidth | 4.60 Hz |"), "{md}");
     let f = &j["verification"]["frequency"];
     assert_eq!(f["resonance_peak_db"], 1.2);
     assert_eq!(f["bandwidth_hz"], 4.6);
