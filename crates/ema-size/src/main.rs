@@ -102,7 +102,8 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
-    /// Run a grid (or a random sample) of operating conditions in parallel.
+    /// Run a grid (or a random sample) of operating conditions in parallel; with no range,
+    /// the corners of the target's own [envelope] (negative load fraction = aiding).
     Sweep {
         /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first).
         target: PathBuf,
@@ -652,8 +653,19 @@ fn sweep(
         samples,
         seed,
     };
-    let conds = sw::conditions(&spec)?;
     let t = cli_studies::load_target(target, runs.target_label.as_deref())?;
+    // no range and no sample: the target's own envelope (its corners, negative load = aiding)
+    let default_grid = spec.temperature.is_none()
+        && spec.voltage.is_none()
+        && spec.load_fraction.is_none()
+        && spec.amplitude.is_none()
+        && samples.is_none()
+        && shard.is_none();
+    let conds = if default_grid {
+        sw::envelope_conditions(&t.requirements)
+    } else {
+        sw::conditions(&spec)?
+    };
     let stop = sw::ctrl_c_flag().map_err(|e| Error::Internal(e.to_string()))?;
     if let Some(shard) = shard {
         let shard = ema_size::workbench::shard::Shard::parse(shard)?;

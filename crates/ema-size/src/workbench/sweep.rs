@@ -308,6 +308,22 @@ pub fn conditions(spec: &SweepSpec) -> Result<Vec<Condition>, SweepError> {
     Ok(out)
 }
 
+/// The corners of the case's `[envelope]` ([`crate::requirements::Envelope::corners`]) as
+/// sweep conditions: temperature, voltage and the signed load fraction (negative = aiding).
+pub fn envelope_conditions(r: &crate::requirements::Requirements) -> Vec<Condition> {
+    r.envelope
+        .corners(r)
+        .into_iter()
+        .map(|c| Condition {
+            values: vec![
+                (TEMPERATURE, c.temperature),
+                (VOLTAGE, c.voltage),
+                (LOAD_FRACTION, c.load_fraction),
+            ],
+        })
+        .collect()
+}
+
 /// The target's case scenario with condition `c` applied: its temperature and voltage, a
 /// hinge-moment step of fraction × the case hinge moment, a command step of the amplitude.
 pub fn scenario(target: &Target, c: &Condition) -> Scenario {
