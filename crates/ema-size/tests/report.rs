@@ -6,9 +6,11 @@ use ema_size::analysis::{Run, step_figures};
 use ema_size::catalog::GearType;
 use ema_size::report::json::{Report, ReportCase};
 use ema_size::report::{PLOT_FILES, render_plots, report_json, report_markdown, write_reports};
+use ema_size::requirements::Condition;
 use ema_size::requirements::Requirements;
 use ema_size::sizing::outcome::{
-    Check, Component, ComponentKind, ConstraintReport, ContinuousOptimum, Design, SizingOutcome,
+    Check, Component, ComponentKind, ConditionResult, ConstraintReport, ContinuousOptimum, Design,
+    FrequencyPoint, FrequencyResult, Scope, SizingOutcome, SmallSignalResult, SmallStep,
     SnapPenalty, Verification,
 };
 use fmi_export::contract::{Causality, VarType};
@@ -45,6 +47,8 @@ fn case() -> Requirements {
         mass_weight: 1.0,
         current_weight: 0.0,
         gear_types: vec![GearType::Spur, GearType::Helical, GearType::Bevel],
+        envelope: ema_size::requirements::rudder().envelope,
+        small_signal: ema_size::requirements::rudder().small_signal,
     }
 }
 
@@ -194,6 +198,96 @@ fn design(gear_type: GearType, gear_mass: f64, params: Parameters, case: &Requir
             ));
         }
     }
+    // a hand-built envelope: the design point (the synthetic run's figures) and a cold corner,
+    // slower and with a higher torque, both passing
+    let condition = |c: Condition, slower: f64, torque: f64| {
+        let name = c.describe();
+        let checks = vec![
+            check(
+                "settling time (2 %)",
+                f.settling_time * slower,
+                case.settling_time,
+                "s",
+                "<=",
+            ),
+            check(
+                "motor torque vs peak rating",
+                peak_torque * torque,
+                26.7,
+                "N.m",
+                "<=",
+            ),
+        ]
+        .into_iter()
+        .map(|k| k.at(&name))
+        .collect::<Vec<_>>();
+        ConditionResult {
+            name,
+            temperature_k: c.temperature,
+            voltage_v: c.voltage,
+            load_fraction: c.load_fraction,
+            settling_time_s: f.settling_time * slower,
+            overshoot: f.overshoot,
+            steady_state_error: f.steady_state_error,
+            max_rate_deg_s: f.max_rate * DEG,
+            avg_rate_deg_s: f.avg_rate * DEG / slower,
+            peak_motor_torque_nm: peak_torque * torque,
+            peak_motor_current_a: peak_torque * torque / 0.81,
+            pass: checks.iter().all(|k| k.pass),
+            checks,
+        }
+    };
+    let cold = Condition {
+        temperature: 218.15,
+        voltage: 250.0,
+        load_fraction: 1.0,
+    };
+    let envelope = vec![
+        condition(Condition::design_point(case), 1.0, 1.0),
+        condition(cold, 1.02, 1.0),
+    ];
+    let small_name = "0.5° step from 15°";
+    let small = SmallStep {
+        name: small_name.into(),
+        start_deg: 15.0,
+        amplitude_deg: 0.5,
+        overshoot: 0.04,
+        settling_time_s: 0.12,
+        steady_state_error: 0.002,
+        limit_cycle_deg: 0.004,
+        checks: vec![
+            check("small-step overshoot", 4.0, 10.0, "%", "<").at(small_name),
+            check("limit cycle (half peak-to-peak)", 0.004, 0.02, "deg", "<=").at(small_name),
+        ],
+        pass: true,
+    };
+    let frequency = FrequencyResult {
+        condition: "20 °C, 270 V, no load".into(),
+        amplitude_deg: 1.0,
+        points: [
+            (0.5, 0.1, -6.0),
+            (2.0, 1.2, -30.0),
+            (5.0, -3.5, -120.0),
+            (20.0, -25.0, -180.0),
+        ]
+        .into_iter()
+        .map(|(frequency_hz, gain_db, phase_deg)| FrequencyPoint {
+            frequency_hz,
+            gain_db,
+            phase_deg,
+            saturated: 0.0,
+        })
+        .collect(),
+        resonance_peak_db: 1.2,
+        resonance_frequency_hz: 2.0,
+        bandwidth_hz: Some(4.6),
+        phase_lag_at_1hz_deg: Some(12.0),
+        check: check("resonance peak", 1.2, 2.0, "dB", "<=").at("20 °C, 270 V, no load"),
+        pass: true,
+    };
+    checks.push(envelope[1].checks[0].clone());
+    checks.extend(small.checks.iter().cloned());
+    checks.push(frequency.check.clone());
     let pass = checks.iter().all(|c| c.pass);
     let x = [0.0305, 0.0098, 0.00185, 2.93, 7.4, 9.1];
     let constraint = |name: &str, value: f64, limit: f64, unit: &str| {
@@ -241,6 +335,14 @@ fn design(gear_type: GearType, gear_mass: f64, params: Parameters, case: &Requir
             peak_supply_current_a: peak(run.series(|o| o.supply_current)),
             checks,
             pass,
+            scope: Scope::Envelope,
+            envelope,
+            small_signal: Some(SmallSignalResult {
+                condition: "20 °C, 270 V, no load".into(),
+                steps: vec![small],
+                pass: true,
+            }),
+            frequency: Some(frequency),
         },
         params,
         run,
@@ -982,4 +1084,92 @@ fn reports_of_the_real_rudder_sizing() {
         "{screw:?}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn envelope_small_signal_and_frequency_sections_match_report_json() {
+    let o = outcome();
+    let v = &o.chosen().verification;
+    let md = report_markdown(&o);
+    let j = report_json(&o);
+    assert!(md.contains("scope `envelope`"), "{md}");
+    assert_eq!(j["verification"]["scope"], "envelope");
+    // one envelope row per condition, in the order of report.json, with its figures
+    let rows = table(&md, "| condition |");
+    let conditions = j["verification"]["envelope"].as_array().unwrap();
+    assert_eq!(rows.len(), v.envelope.len());
+    assert_eq!(conditions.len(), v.envelope.len());
+    for ((line, c), jc) in rows.iter().zip(&v.envelope).zip(conditions) {
+        assert!(line.starts_with(&format!("| {} |", c.name)), "{line}");
+        assert_eq!(jc["name"], c.name.as_str());
+        assert_eq!(jc["settling_time_s"].as_f64().unwrap(), c.settling_time_s);
+        let settling = line.split('|').nth(2).unwrap().trim();
+        assert_eq!(settling, format!("{:.3} s", c.settling_time_s), "{line}");
+        assert!(line.ends_with("| PASS |"), "{line}");
+        assert!(line.contains("(26.7 N·m)"), "the motor's rating: {line}");
+    }
+    assert_eq!(
+        rows[1].split('|').nth(1).unwrap().trim(),
+        "-55 °C, 250 V, 100 % load opposing"
+    );
+    // the worst condition of each check is named in report.json
+    let checks = j["verification"]["checks"].as_array().unwrap();
+    let cold = checks
+        .iter()
+        .find(|c| c["condition"] == "-55 °C, 250 V, 100 % load opposing")
+        .expect("a check found at the cold corner");
+    assert_eq!(cold["name"], "settling time (2 %)");
+    // small steps
+    let steps = table(&md, "| step |");
+    assert_eq!(steps.len(), 1);
+    assert!(
+        steps[0].starts_with("| 0.5° step from 15° |"),
+        "{}",
+        steps[0]
+    );
+    assert_eq!(
+        j["verification"]["small_signal"]["steps"][0]["limit_cycle_deg"],
+        0.004
+    );
+    // the frequency response: its figures and points
+    assert!(
+        md.contains("| resonance peak | 1.20 dB at 2.00 Hz (≤ 2.00 dB) |"),
+        "{md}"
+    );
+    assert!(md.contains("| −3 dB bandwidth | 4.60 Hz |"), "{md}");
+    let f = &j["verification"]["frequency"];
+    assert_eq!(f["resonance_peak_db"], 1.2);
+    assert_eq!(f["bandwidth_hz"], 4.6);
+    assert_eq!(
+        table(&md, "| frequency [Hz] |").len(),
+        f["points"].as_array().unwrap().len()
+    );
+    // it reads back
+    let back = Report::parse(&serde_json::to_string(&j).unwrap()).unwrap();
+    assert_eq!(&back.verification, v);
+}
+
+#[test]
+fn a_nominal_verification_says_so_and_has_no_small_signal_sections() {
+    let mut o = outcome();
+    let v = &mut o.alternatives[0].verification;
+    v.scope = Scope::Nominal;
+    v.envelope.truncate(1);
+    v.small_signal = None;
+    v.frequency = None;
+    let md = report_markdown(&o);
+    assert!(
+        md.contains("scope `nominal`") && md.contains("the published method"),
+        "{md}"
+    );
+    assert_eq!(table(&md, "| condition |").len(), 1);
+    assert_eq!(
+        md.matches("Not verified: the design point only").count(),
+        2,
+        "{md}"
+    );
+    let j = report_json(&o);
+    assert_eq!(j["verification"]["scope"], "nominal");
+    assert!(j["verification"]["small_signal"].is_null());
+    assert!(j["verification"]["frequency"].is_null());
 }
