@@ -88,7 +88,10 @@ def test_initial_unknowns_depend_on_the_inputs_as_declared(fmu_dir, md):
     assert set(unknowns) >= {v.name for v in md.modelVariables if v.causality == "output"}
     deps = {(o, i) for o, i in declared(md.initialUnknowns) if i in inputs}
     seen, wrong = set(), set()
-    for base in ({}, {"supply_voltage": 0.0}, {"drive_enable": False}):
+    # a commanded step: the command shaping's derivatives follow the command while the drive
+    # is on and the rod while it is off, which the start point (command = rod) cannot show
+    for base in ({}, {"supply_voltage": 0.0}, {"drive_enable": False},
+                 {"theta_ref": CASE_THETA_REF}):
         s = Slave(fmu_dir, md, name="init-deps", initialize=False)
         try:
             s.fmu.setupExperiment(startTime=0.0)

@@ -95,8 +95,9 @@ def test_the_description_declares_the_state_vector(md):
     assert md.numberOfEventIndicators == 0
     derivatives = [u.variable for u in md.derivatives]
     states = [d.derivative for d in derivatives]
-    # the physical states, the controller's, the energy integrals: 13 + 14 loss energies
-    assert len(states) == 27 and len(set(s.name for s in states)) == 27
+    # the physical states (10), the controller's (current PI, the command shaping's three
+    # stages, speed PI: 5), the supplied energy and load work (2), the 14 loss energies
+    assert len(states) == 30 and len(set(s.name for s in states)) == 30
     names = [s.name for s in states]
     assert names[:2] == ["motor_current", "current_integrator"]
     assert {"theta", "theta_dot", "rod_position", "energy_supplied", "work_load"} <= set(names)
@@ -172,9 +173,9 @@ def test_call_sequence_nominals_and_fmu_state(fmu_dir, md):
     info = m.initialize(theta_ref=CASE_THETA_REF, hinge_moment=CASE_HINGE_MOMENT)
     assert not info[0] and not info[1], "no further event iteration, no termination"
     assert np.all(m.states() == 0.0)
-    # the position loop's filtered speed demand starts to rise towards the command
+    # the command shaping's rate limiter starts to move the rod demand towards the command
     names = [u.variable.derivative.name for u in md.derivatives]
-    assert m.derivatives()[names.index("speed_demand")] > 0
+    assert m.derivatives()[names.index("limited_demand")] > 0
     euler(m, 2e-3)
     saved = m.fmu.getFMUstate()
     x, dx = m.states(), m.derivatives()
