@@ -5,6 +5,7 @@ use ema::model::variables::Parameters;
 use ema_size::requirements::tolerances::{Distribution, Tolerance, Toleranced};
 use ema_size::requirements::{self, RUDDER_TOML};
 use ema_size::workbench::montecarlo::{self, analyse, built, deviations};
+use ema_size::workbench::sweep;
 use ema_size::workbench::target::Target;
 use std::path::{Path, PathBuf};
 
@@ -154,22 +155,51 @@ fn without_spread_every_sample_is_the_nominal_actuator() {
         };
     }
     let rows = montecarlo::run(&t, 6, 3, 0, false, no_stop()).unwrap();
-    let nominal = ema_size::workbench::sweep::run_one(
-        &t,
-        &ema_size::workbench::sweep::Condition { values: vec![] },
-    );
-    for r in &rows {
-        assert!(r.condition.values.iter().all(|(_, f)| *f == 1.0));
-        assert_eq!(r.summary, nominal.summary);
-    }
-    let a = analyse(&rows);
-    let nominal_passes = nominal.summary.as_ref().unwrap().failures().is_empty();
-    assert_eq!(a.passing, if nominal_passes { 6 } else { 0 });
-    assert!(
-        a.modes
+    let env = &t.requirements.envelope;
+    for (k, r) in rows.iter().enumerate() {
+        let (factors, point): (Vec<_>, Vec<_>) = r
+            .condition
+            .values
             .iter()
-            .all(|m| m.sensitivity.iter().all(|(_, r)| r.is_none()))
+            .partition(|(key, _)| !montecarlo::is_operating_point(key));
+        assert!(factors.iter().all(|(_, f)| *f == 1.0));
+        // the nominal actuator at the sample's own operating point, drawn inside the envelope
+        let at = montecarlo::operating_point(&t, 3, k as u64);
+        assert_eq!(point, at.values);
+        let temperature = at.get(sweep::TEMPERATURE).unwrap();
+        let voltage = at.get(sweep::VOLTAGE).unwrap();
+        let load = at.get(sweep::LOAD_FRACTION).unwrap();
+        assert!(env.temperature.0 <= temperature && temperature <= env.temperature.1);
+        assert!(env.voltage.0 <= voltage && voltage <= env.voltage.1);
+        assert!(load.abs() <= 1.0);
+        assert_eq!(r.summary, sweep::run_one(&t, &at).summary);
+    }
+}
+
+#[test]
+fn operating_points_cover_the_envelope() {
+    let t = Target::baseline();
+    let env = &t.requirements.envelope;
+    let points: Vec<_> = (0..2000)
+        .map(|k| montecarlo::operating_point(&t, 1, k))
+        .collect();
+    let of = |name| points.iter().map(move |p| p.get(name).unwrap());
+    let (t_lo, t_hi) =
+        of(sweep::TEMPERATURE).fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
+    // uniform over the ranges: 2000 draws come within 1 % of each end
+    let span = env.temperature.1 - env.temperature.0;
+    assert!(t_lo - env.temperature.0 < 0.01 * span && env.temperature.1 - t_hi < 0.01 * span);
+    let mean_v = of(sweep::VOLTAGE).sum::<f64>() / 2000.0;
+    assert!(
+        (mean_v - 0.5 * (env.voltage.0 + env.voltage.1)).abs() < 1.0,
+        "{mean_v}"
     );
+    // opposing and aiding about equally often (binomial: 1000 ± 22 at one sigma)
+    let aiding = of(sweep::LOAD_FRACTION).filter(|f| *f < 0.0).count();
+    assert!((900..1100).contains(&aiding), "{aiding}");
+    // reproducible, and independent of the tolerance draws' stream
+    assert_eq!(montecarlo::operating_point(&t, 1, 7), points[7]);
+    assert_ne!(montecarlo::operating_point(&t, 2, 7), points[7]);
 }
 
 #[test]
@@ -200,9 +230,8 @@ fn samples_depend_on_seed_and_index_only() {
 
 #[test]
 fn the_study_finds_what_the_physics_says() {
-    // the slew does not depend on the friction (the speed loop's integrator holds it), and a
-    // stiffer attachment lowers the steady-state error (the surface's elastic deflection under
-    // the hinge moment, outside the rod's position loop)
+    // the slew does not depend on the friction (the speed loop's integrator holds it), and the
+    // load of the operating point sets the rates
     let t = Target::baseline();
     let rows = montecarlo::run(&t, 300, 1, 0, false, no_stop()).unwrap();
     let a = analyse(&rows);
@@ -229,7 +258,11 @@ fn the_study_finds_what_the_physics_says() {
         let r = rho("15-85 % average rate", key);
         assert!(r.abs() < 0.3, "average rate against {key}: ρ = {r}");
     }
-    assert!(rho("steady-state error", "attachment_stiffness") > 0.7);
+    // the operating point drawn from the envelope: an opposing load (positive fraction) slows
+    // the slew and an aiding one speeds it, so the max-rate margin rises with the load
+    // fraction and the average-rate margin falls with it
+    assert!(rho("max deflection rate", "load fraction") > 0.9);
+    assert!(rho("15-85 % average rate", "load fraction") < -0.8);
     // the yield and its interval agree with the counts
     let passing = rows
         .iter()

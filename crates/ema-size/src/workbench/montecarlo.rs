@@ -10,8 +10,18 @@
 //! keys, one draw each (a normal draw beyond ±3 standard deviations is drawn again, from the
 //! same stream). So a sample is a pure function of (seed, k, tolerances): the samples of a
 //! shard ([`super::shard`]) are those of the unsharded run, bit for bit, whatever the
-//! threads. The condition is the case's own (its temperature, supply voltage, step command
-//! against the step hinge moment; the case format has no operating envelope yet).
+//! threads.
+//!
+//! # Operating conditions
+//!
+//! Each sample also runs at its own operating point, drawn from the case's `[envelope]`
+//! ([`operating_point`]): temperature and bus voltage uniform over their ranges, the hinge
+//! moment a fraction of the case's drawn uniformly between the smallest and largest
+//! `load_fractions`, opposing or aiding with equal chance among the `load_directions` (negative
+//! = aiding, as in `sweep`). So the yield is that of built actuators over the envelope they
+//! must serve, and the sensitivities rank the condition beside the tolerances. The draw has
+//! its own stream (the seed mixed with [`CONDITION_STREAM`]), so the tolerance deviations of a
+//! sample are those of a study at the design point.
 //!
 //! # Figures
 //!
@@ -27,7 +37,6 @@
 //!   samples that ran: robust to the non-linear but monotone effects of a tolerance.
 
 use super::OptionError;
-use super::scenario::Scenario;
 use super::shard::{self, Shard, ShardData};
 use super::summary::{Row, Summary, summarise};
 use super::sweep::{self, Condition, SweepRow};
@@ -52,6 +61,60 @@ pub const STUDY: &str = "montecarlo";
 pub const TRUNCATION: f64 = 3.0;
 /// z of a two-sided 95 % interval: Φ⁻¹(0.975).
 pub const Z95: f64 = 1.959_963_984_540_054;
+
+/// Mixed into the seed for the operating-point draws (ASCII "envelope").
+pub const CONDITION_STREAM: u64 = 0x656e_7665_6c6f_7065;
+
+/// The operating point of sample `index`, drawn from the case's `[envelope]` (module docs), as
+/// a sweep condition (temperature K, voltage V, signed load fraction).
+pub fn operating_point(target: &Target, seed: u64, index: u64) -> Condition {
+    let env = &target.requirements.envelope;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ CONDITION_STREAM);
+    rng.set_stream(index);
+    let mut between = |lo: f64, hi: f64| {
+        let u: f64 = Uniform::new_inclusive(0.0, 1.0)
+            .expect("a valid range")
+            .sample(&mut rng);
+        lo + (hi - lo) * u
+    };
+    let temperature = between(env.temperature.0, env.temperature.1);
+    let voltage = between(env.voltage.0, env.voltage.1);
+    let (smallest, largest) = env
+        .load_fractions
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &f| {
+            (a.min(f), b.max(f))
+        });
+    let magnitude = between(smallest, largest);
+    let pick = between(0.0, env.load_directions.len() as f64);
+    let direction = env.load_directions[(pick as usize).min(env.load_directions.len() - 1)];
+    Condition {
+        values: vec![
+            (sweep::TEMPERATURE, temperature),
+            (sweep::VOLTAGE, voltage),
+            (sweep::LOAD_FRACTION, direction.sign() * magnitude),
+        ],
+    }
+}
+
+/// Whether a condition value of a sample is an operating-point variable (else a tolerance
+/// factor 1 + δ).
+pub fn is_operating_point(key: &str) -> bool {
+    matches!(
+        key,
+        sweep::TEMPERATURE | sweep::VOLTAGE | sweep::LOAD_FRACTION
+    )
+}
+
+/// Column label of a sample's condition value: `key factor` for a tolerance, the variable
+/// with its unit for the operating point.
+fn label(key: &str) -> String {
+    if is_operating_point(key) {
+        key.to_string()
+    } else {
+        format!("{key} factor")
+    }
+}
 
 /// The relative deviation δ of each quantity for sample `index` (see the module docs).
 pub fn deviations(tolerances: &[Tolerance], seed: u64, index: u64) -> Vec<(Toleranced, f64)> {
@@ -123,15 +186,20 @@ pub fn built(nominal: &Parameters, deviations: &[(Toleranced, f64)]) -> Paramete
 }
 
 /// Simulates and summarises sample `index`: its condition values are the factors 1 + δ,
-/// named by the `[tolerances]` keys.
+/// named by the `[tolerances]` keys, then its operating point ([`operating_point`]).
 pub fn run_sample(target: &Target, tolerances: &[Tolerance], seed: u64, index: usize) -> SweepRow {
     let d = deviations(tolerances, seed, index as u64);
     let params = built(&target.params, &d);
-    let s = Scenario::of(target);
+    let point = operating_point(target, seed, index as u64);
+    let s = sweep::scenario(target, &point);
     let summary = s.run(&params).map(|r| summarise(target, &s, &r));
     SweepRow {
         condition: Condition {
-            values: d.iter().map(|(q, d)| (q.key(), 1.0 + d)).collect(),
+            values: d
+                .iter()
+                .map(|(q, d)| (q.key(), 1.0 + d))
+                .chain(point.values)
+                .collect(),
         },
         summary,
     }
@@ -145,7 +213,7 @@ pub struct Context {
     pub seed: u64,
     /// (key, distribution as written, e.g. "normal 3.3 %").
     pub tolerances: Vec<(String, String)>,
-    /// The condition every sample runs in, for people.
+    /// The conditions the samples run in, for people.
     pub condition: String,
 }
 
@@ -161,13 +229,33 @@ impl Context {
                 .iter()
                 .map(|t| (t.quantity.key().to_string(), t.distribution.describe()))
                 .collect(),
-            condition: format!(
-                "the case's: {} °C, {} V, a {}° step against a {} N·m step hinge moment",
-                sig_trim(r.temperature - 273.15, 4),
-                sig_trim(r.supply_voltage, 4),
-                sig_trim(r.step_command.to_degrees(), 4),
-                sig_trim(r.hinge_moment, 5)
-            ),
+            condition: {
+                let e = &r.envelope;
+                let (lo, hi) = e
+                    .load_fractions
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &f| {
+                        (a.min(f), b.max(f))
+                    });
+                format!(
+                    "a {}° step against a step hinge moment at an operating point drawn for each \
+                     sample from the case's [envelope]: temperature uniform in {} … {} °C, bus \
+                     voltage uniform in {} … {} V, hinge moment uniform in {} … {} % of {} N·m, {}",
+                    sig_trim(r.step_command.to_degrees(), 4),
+                    sig_trim(e.temperature.0 - 273.15, 4),
+                    sig_trim(e.temperature.1 - 273.15, 4),
+                    sig_trim(e.voltage.0, 4),
+                    sig_trim(e.voltage.1, 4),
+                    sig_trim(100.0 * lo, 4),
+                    sig_trim(100.0 * hi, 4),
+                    sig_trim(r.hinge_moment, 5),
+                    e.load_directions
+                        .iter()
+                        .map(|d| d.name())
+                        .collect::<Vec<_>>()
+                        .join(" or ")
+                )
+            },
         }
     }
 }
@@ -474,7 +562,7 @@ pub fn write(
         .unwrap_or_default();
     let header: Vec<String> = ["sample".to_string()]
         .into_iter()
-        .chain(keys.iter().map(|k| format!("{k} factor")))
+        .chain(keys.iter().map(|k| label(k)))
         .chain(columns.iter().cloned())
         .chain(["meets every requirement".to_string(), "error".to_string()])
         .collect();
@@ -533,7 +621,7 @@ pub fn markdown(c: &Context, a: &Analysis) -> String {
     let mut out = format!("# Monte-Carlo tolerance study of `{}`\n\n", c.target);
     out += &format!(
         "{} samples (seed {}), each an actuator built from the design with its parameters drawn \
-from the case's `[tolerances]`, simulated in {}.\n\n",
+from the case's `[tolerances]`, simulated on {}.\n\n",
         a.samples, c.seed, c.condition
     );
     out += &format!(
@@ -719,7 +807,7 @@ fn sensitivity_figure(a: &Analysis, rows: &[SweepRow]) -> Figure {
                             pts,
                             PALETTE[0],
                         )],
-                        format!("{key} factor"),
+                        label(key),
                         format!("{}: against {key}, its strongest factor", m.name),
                     )
                 }
