@@ -38,7 +38,14 @@
 //!   [`ACCELERATION_SHARE`] (1/3) of the spare torque (torque limit less the design load
 //!   torque) gives on J_eq: two thirds stay with the loops to hold the command against the
 //!   cold friction (×45 at −55 °C) and to damp the surface mode while it accelerates (with
-//!   0.8 of it the baseline's large step peaked at 45 °/s against 40);
+//!   0.8 of it the baseline's large step peaked at 45 °/s against 40). τ_f is lengthened
+//!   (never shortened) until the shaped slew on the design model plus the envelope of the
+//!   surface mode's ring after the design hinge-moment step stays within
+//!   `max_rate − RING_ALLOWANCE·(max_rate − Ω_max)` ([`DesignSlew`]): a bigger motor's spare
+//!   torque alone would give a faster command that reaches its rate while that ring still
+//!   adds to it (the sized rudder's NX630EAG: τ_f 15 ms, 44.5 °/s with an aiding load; the
+//!   ring rule gives 24 ms, 40.0 °/s); the rudder baseline (27 ms, bound 38.4 °/s) is not
+//!   changed by it;
 //! - **speed-demand limit** (at θ = 0; the controller scales it with b(θ)/b(0)):
 //!   [`SPEED_LIMIT_MARGIN`] × the motor speed of the target rate (room for the position loop to
 //!   correct an error, within the rate requirement), capped at 95 % of the electrically
@@ -72,12 +79,26 @@ pub const ACCELERATION_SHARE: f64 = 1.0 / 3.0;
 pub const COMMAND_BANDWIDTH_RATIO: f64 = 8.0;
 /// Speed-demand limit / motor speed of the target surface rate.
 pub const SPEED_LIMIT_MARGIN: f64 = 1.02;
+/// Share of the room between the target rate and the maximum rate (Ω_max … max_rate) the
+/// design model's bound may not use: kept for what that model leaves out (the friction that
+/// holds the drive only in part, so the ring decays between its clamped and its loop-damped
+/// rates; backlash; the arm's variation over the stroke). Engineering assumption.
+pub const RING_ALLOWANCE: f64 = 0.5;
+/// How long the design model runs the large step (s): the acceleration and the ring of the
+/// surface mode (its decay time is tens of ms on the cases here).
+pub const RING_WINDOW: f64 = 0.4;
+/// Longest command filter time the ring rule may ask, as a multiple of the spare-torque one.
+pub const RING_FILTER_CAP: f64 = 4.0;
+/// Bisection steps of the ring rule's filter time (2^-8 of the bracket).
+const RING_BISECTIONS: usize = 8;
 
 /// What the loops are designed for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Targets {
     /// Surface rate the slew should reach (rad/s).
     pub surface_rate: f64,
+    /// Surface rate the response must never exceed (rad/s; ≥ `surface_rate`).
+    pub max_rate: f64,
     /// Deflection range (rad): smallest and largest commanded angle.
     pub deflection_range: (f64, f64),
     /// Design hinge moment (N·m).
@@ -397,6 +418,110 @@ impl Plant {
     }
 }
 
+/// The large step on the design model: the rigid-arm two-mass plant of the module doc (no
+/// friction, no load) with the controller's structure (rate limiter, two filter stages,
+/// position P with the speed feed-forward, speed PI with its demand and torque limits, the
+/// current loop as its first-order closed loop); and the ring of the design hinge-moment step
+/// stepped with the command. Under that load the loaded screw's and gear's friction hold the
+/// drive side, so the loops do not damp the surface mode (the module doc: a clamped motor
+/// leaves the mode its structural damping): the surface rings on the attachment in series
+/// with the nut flank, rate amplitude A0 = M/(I_s·ω_s) (a step torque on a mass–spring),
+/// decaying as e^(−σt) with σ = c/(2·J2) (the attachment damping on the surface, both
+/// referred to the motor). The peak rate is bounded by the slew's rate plus that envelope
+/// (the ring's phase taken at its worst).
+struct DesignSlew<'a> {
+    plant: &'a Plant,
+    /// Rod travel of the step (m).
+    step: f64,
+    /// Surface rate limit Ω_max (rad/s).
+    rate_limit: f64,
+    /// Ring of the design hinge-moment step: rate amplitude A0 (rad/s) and decay σ (1/s).
+    ring_amplitude: f64,
+    ring_decay: f64,
+    omega_c: f64,
+    speed_gain: f64,
+    speed_ki: f64,
+    speed_limit: f64,
+    torque_limit: f64,
+    position_gain: f64,
+}
+
+impl DesignSlew<'_> {
+    /// Bound on the largest surface rate (rad/s) over the first [`RING_WINDOW`] of the step
+    /// with command filter time `tau`: the design model's surface rate plus the ring envelope.
+    fn peak_rate(&self, tau: f64) -> f64 {
+        let pl = self.plant;
+        let n = pl.motor_per_rod;
+        let (j1, j2) = (pl.inertia - pl.surface_inertia, pl.surface_inertia);
+        let k_r = COMMAND_BANDWIDTH_RATIO / tau;
+        let rod_rate = self.rate_limit * pl.arm0;
+        // states: r1, r2, r, φ1, ω1, φ2, ω2, q (speed integrator), T (torque)
+        let f = |x: &[f64; 9]| -> [f64; 9] {
+            let [r1, r2, r, p1, w1, p2, w2, q, torque] = *x;
+            let r1_dot = (k_r * (self.step - r1)).clamp(-rod_rate, rod_rate);
+            let r2_dot = (r1 - r2) / tau;
+            let r_dot = (r2 - r) / tau;
+            let speed_demand = (n * r_dot + self.position_gain * (r - p1 / n))
+                .clamp(-self.speed_limit, self.speed_limit);
+            let err = speed_demand - w1;
+            let unlimited = self.speed_gain * err + q;
+            let demand = unlimited.clamp(-self.torque_limit, self.torque_limit);
+            let spring = pl.mode_stiffness * (p1 - p2) + pl.mode_damping * (w1 - w2);
+            [
+                r1_dot,
+                r2_dot,
+                r_dot,
+                w1,
+                (torque - spring) / j1,
+                w2,
+                spring / j2,
+                self.speed_ki * err + self.speed_gain / pl.inertia * (demand - unlimited),
+                self.omega_c * (demand - torque),
+            ]
+        };
+        // RK4 at a fifth of the current loop's time constant or a tenth of the mode's period
+        let h = (0.2 / self.omega_c).min(0.6 / pl.surface_mode);
+        let steps = (RING_WINDOW / h).ceil() as usize;
+        let mut x = [0.0; 9];
+        let mut peak: f64 = 0.0;
+        let add = |a: &[f64; 9], b: &[f64; 9], k: f64| std::array::from_fn(|i| a[i] + k * b[i]);
+        for step in 1..=steps {
+            let k1 = f(&x);
+            let k2 = f(&add(&x, &k1, 0.5 * h));
+            let k3 = f(&add(&x, &k2, 0.5 * h));
+            let k4 = f(&add(&x, &k3, h));
+            x = std::array::from_fn(|i| {
+                x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
+            let ring = self.ring_amplitude * (-self.ring_decay * step as f64 * h).exp();
+            peak = peak.max(x[6] / (n * pl.arm0) + ring);
+        }
+        peak
+    }
+
+    /// `tau0` when its peak rate is within `bound`, else the shortest filter time that is
+    /// (bisection between `tau0` and [`RING_FILTER_CAP`] × `tau0`; the cap when even that
+    /// rings over).
+    fn filter_time(&self, tau0: f64, bound: f64) -> f64 {
+        if self.peak_rate(tau0) <= bound {
+            return tau0;
+        }
+        let (mut lo, mut hi) = (tau0, RING_FILTER_CAP * tau0);
+        if self.peak_rate(hi) > bound {
+            return hi;
+        }
+        for _ in 0..RING_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if self.peak_rate(mid) <= bound {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        hi
+    }
+}
+
 /// Designs the gains for the actuator described by `p`.
 pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
     let a = Actuator::new(p)?;
@@ -441,7 +566,7 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
     // (two stages τ_f: acceleration Ω_max·t/τ_f²·e^(−t/τ_f), largest at t = τ_f), equals what
     // the spare torque gives the surface
     let surface_acceleration = spare / j_eq / (n * arm0);
-    let filter_time = t.surface_rate / (std::f64::consts::E * surface_acceleration);
+    let torque_filter_time = t.surface_rate / (std::f64::consts::E * surface_acceleration);
     // the limit at θ is ω_max·b(θ)/b0: the electrical cap holds where the arm is largest
     let speed_limit = (SPEED_LIMIT_MARGIN * t.surface_rate * arm0 * n)
         .min(0.95 * electrical_limit * arm0 / arm_max);
@@ -457,8 +582,8 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
         speed_gain,
         speed_ki,
         position_gain,
-        command_bandwidth: COMMAND_BANDWIDTH_RATIO / filter_time,
-        command_filter_time: filter_time,
+        command_bandwidth: COMMAND_BANDWIDTH_RATIO / torque_filter_time,
+        command_filter_time: torque_filter_time,
         surface_mode: plant.surface_mode,
     };
     let pm = |omega_p: f64| {
@@ -475,6 +600,25 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
         }
     }
     let omega_p = w_lo.min(POSITION_MODE_FRACTION * plant.surface_mode);
+
+    // the ring of the design hinge-moment step: the shaped command reaches its rate only once
+    // the surface mode's ring has decayed into the room below the rate limit
+    let j2 = plant.surface_inertia;
+    let slew = DesignSlew {
+        plant: &plant,
+        step: lo.abs().max(hi.abs()) * arm0,
+        rate_limit: t.surface_rate,
+        ring_amplitude: t.hinge_moment.abs() / (a.surface_inertia * plant.surface_mode),
+        ring_decay: plant.mode_damping / (2.0 * j2),
+        omega_c,
+        speed_gain,
+        speed_ki,
+        speed_limit,
+        torque_limit,
+        position_gain: omega_p * n,
+    };
+    let rate_bound = t.max_rate - RING_ALLOWANCE * (t.max_rate - t.surface_rate);
+    let filter_time = slew.filter_time(torque_filter_time, rate_bound);
 
     Ok(Gains {
         ctrl_rate_limit: t.surface_rate,
@@ -499,6 +643,7 @@ mod tests {
     fn rudder() -> Targets {
         Targets {
             surface_rate: 38f64.to_radians(),
+            max_rate: 40f64.to_radians(),
             deflection_range: (0.0, 30f64.to_radians()),
             hinge_moment: 3050.0,
             supply_voltage: 270.0,

@@ -117,6 +117,7 @@ pub fn parameters(req: &Requirements, c: &Candidate) -> Result<Parameters, Sizin
     // controller
     let targets = Targets {
         surface_rate: super::reference::RATE_FRACTION * req.max_rate,
+        max_rate: req.max_rate,
         deflection_range: req.deflection_range,
         hinge_moment: req.hinge_moment,
         supply_voltage: req.supply_voltage,
