@@ -83,7 +83,7 @@ pub const SPEED_LIMIT_MARGIN: f64 = 1.02;
 /// design model's bound may not use: kept for what that model leaves out (the friction that
 /// holds the drive only in part, so the ring decays between its clamped and its loop-damped
 /// rates; backlash; the arm's variation over the stroke). Engineering assumption.
-pub const RING_ALLOWANCE: f64 = 0.5;
+pub const RING_ALLOWANCE: f64 = 0.75;
 /// How long the design model runs the large step (s): the acceleration and the ring of the
 /// surface mode (its decay time is tens of ms on the cases here).
 pub const RING_WINDOW: f64 = 0.4;

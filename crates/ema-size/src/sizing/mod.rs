@@ -181,11 +181,9 @@ pub fn size_gear_type(
             ),
         });
     }
-    let mut first_failure = None;
-    for cand in candidates.iter().take(VERIFY_ATTEMPTS) {
-        let params = stamp::parameters(req, cand)?;
+    let design = |cand: &snap::Candidate, params: ema::model::variables::Parameters| {
         let (verification, run) = verify::verify_in(req, cand, &params, scope)?;
-        let design = Design {
+        Ok::<_, SizingError>(Design {
             gear_type,
             components: components(cand, &verification, &problem),
             total_mass: cand.assessment.mass,
@@ -199,14 +197,23 @@ pub fn size_gear_type(
             },
             verification,
             run,
-        };
-        if design.verification.pass {
-            return Ok(design);
+        })
+    };
+    // each candidate first on the cheap screen (its large steps, stopping at the first
+    // failing condition); the full verification for one that passes it
+    for cand in candidates.iter().take(VERIFY_ATTEMPTS) {
+        let params = stamp::parameters(req, cand)?;
+        if !verify::screen(req, cand, &params, scope) {
+            continue;
         }
-        first_failure.get_or_insert(design);
+        let d = design(cand, params)?;
+        if d.verification.pass {
+            return Ok(d);
+        }
     }
     // none verified: report the best candidate with its failed checks
-    Ok(first_failure.expect("at least one candidate"))
+    let best = &candidates[0];
+    design(best, stamp::parameters(req, best)?)
 }
 
 /// The bill of materials of candidate `c`: each item with its mass, rating, and peak load and

@@ -369,6 +369,20 @@ pub fn verify(
     verify_in(req, c, params, Scope::Envelope)
 }
 
+/// A cheap first look before [`verify_in`]: the case's large step in the conditions of
+/// `scope`, in parallel, stopping at the first condition that misses a check (rayon's
+/// short-circuiting `all`). `false` means [`verify_in`] would fail too; `true` that the
+/// large steps pass (the small steps and the frequency response are still to be checked).
+pub fn screen(req: &Requirements, c: &Candidate, params: &Parameters, scope: Scope) -> bool {
+    let conditions = match scope {
+        Scope::Envelope => req.envelope.corners(req),
+        Scope::Nominal => vec![Condition::design_point(req)],
+    };
+    conditions
+        .par_iter()
+        .all(|k| large_step(req, c, params, k).is_ok_and(|(r, _)| r.pass))
+}
+
 /// Simulates `params` in the conditions of `scope` (module doc) and checks the results
 /// against `req` and the ratings of `c`; the run returned is the design point's.
 pub fn verify_in(
