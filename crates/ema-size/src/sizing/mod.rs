@@ -181,8 +181,10 @@ pub fn size_gear_type(
             ),
         });
     }
-    let design = |cand: &snap::Candidate, params: ema::model::variables::Parameters| {
-        let (verification, run) = verify::verify_in(req, cand, &params, scope)?;
+    let design = |cand: &snap::Candidate,
+                  params: ema::model::variables::Parameters,
+                  screened: Option<verify::LargeSteps>| {
+        let (verification, run) = verify::verify_screened(req, cand, &params, scope, screened)?;
         Ok::<_, SizingError>(Design {
             gear_type,
             components: components(cand, &verification, &problem),
@@ -200,20 +202,20 @@ pub fn size_gear_type(
         })
     };
     // each candidate first on the cheap screen (its large steps, stopping at the first
-    // failing condition); the full verification for one that passes it
+    // failing condition); the full verification for one that passes it, reusing those runs
     for cand in candidates.iter().take(VERIFY_ATTEMPTS) {
         let params = stamp::parameters(req, cand)?;
-        if !verify::screen(req, cand, &params, scope) {
+        let Some(screened) = verify::screen(req, cand, &params, scope) else {
             continue;
-        }
-        let d = design(cand, params)?;
+        };
+        let d = design(cand, params, Some(screened))?;
         if d.verification.pass {
             return Ok(d);
         }
     }
     // none verified: report the best candidate with its failed checks
     let best = &candidates[0];
-    design(best, stamp::parameters(req, best)?)
+    design(best, stamp::parameters(req, best)?, None)
 }
 
 /// The bill of materials of candidate `c`: each item with its mass, rating, and peak load and

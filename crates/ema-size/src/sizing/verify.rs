@@ -369,18 +369,32 @@ pub fn verify(
     verify_in(req, c, params, Scope::Envelope)
 }
 
-/// A cheap first look before [`verify_in`]: the case's large step in the conditions of
-/// `scope`, in parallel, stopping at the first condition that misses a check (rayon's
-/// short-circuiting `all`). `false` means [`verify_in`] would fail too; `true` that the
-/// large steps pass (the small steps and the frequency response are still to be checked).
-pub fn screen(req: &Requirements, c: &Candidate, params: &Parameters, scope: Scope) -> bool {
-    let conditions = match scope {
+/// The large steps of a candidate that passed [`screen`]: each condition's result and run, in
+/// the order of the scope's conditions, for [`verify_screened`] to reuse.
+pub type LargeSteps = Vec<(ConditionResult, Run)>;
+
+fn conditions_of(req: &Requirements, scope: Scope) -> Vec<Condition> {
+    match scope {
         Scope::Envelope => req.envelope.corners(req),
         Scope::Nominal => vec![Condition::design_point(req)],
-    };
-    conditions
+    }
+}
+
+/// A cheap first look before [`verify_in`]: the case's large step in the conditions of
+/// `scope`, in parallel, stopping at the first condition that misses a check (rayon's
+/// short-circuiting collect into an `Option`). `None` means [`verify_in`] would fail too;
+/// `Some` holds the large steps, which pass (the small steps and the frequency response are
+/// still to be checked: [`verify_screened`]).
+pub fn screen(
+    req: &Requirements,
+    c: &Candidate,
+    params: &Parameters,
+    scope: Scope,
+) -> Option<LargeSteps> {
+    conditions_of(req, scope)
         .par_iter()
-        .all(|k| large_step(req, c, params, k).is_ok_and(|(r, _)| r.pass))
+        .map(|k| large_step(req, c, params, k).ok().filter(|(r, _)| r.pass))
+        .collect()
 }
 
 /// Simulates `params` in the conditions of `scope` (module doc) and checks the results
@@ -391,10 +405,19 @@ pub fn verify_in(
     params: &Parameters,
     scope: Scope,
 ) -> Result<(Verification, Run), SimulationError> {
-    let conditions = match scope {
-        Scope::Envelope => req.envelope.corners(req),
-        Scope::Nominal => vec![Condition::design_point(req)],
-    };
+    verify_screened(req, c, params, scope, None)
+}
+
+/// [`verify_in`], reusing the large steps [`screen`] ran when given (the same conditions, the
+/// same runs: simulating them again would give them bit for bit).
+pub fn verify_screened(
+    req: &Requirements,
+    c: &Candidate,
+    params: &Parameters,
+    scope: Scope,
+    screened: Option<LargeSteps>,
+) -> Result<(Verification, Run), SimulationError> {
+    let conditions = conditions_of(req, scope);
     let steps: Vec<(f64, f64)> = match scope {
         Scope::Envelope => req
             .small_signal
@@ -411,11 +434,12 @@ pub fn verify_in(
     };
     // the large steps, the small steps and the frequency response, all in parallel
     let (large, (small, frequency)) = rayon::join(
-        || {
-            conditions
+        || match screened {
+            Some(large) => Ok(large),
+            None => conditions
                 .par_iter()
                 .map(|k| large_step(req, c, params, k))
-                .collect::<Result<Vec<_>, _>>()
+                .collect::<Result<Vec<_>, _>>(),
         },
         || {
             rayon::join(
