@@ -319,3 +319,20 @@ fn the_envelope_constraints_are_the_worst_of_its_operating_points() {
     let p_nom = sizing::problem_in(&req, c, f, GearType::Spur, Scope::Nominal).unwrap();
     assert_eq!(p_nom.operating, p.operating[..1].to_vec());
 }
+
+#[test]
+fn the_bounded_snap_keeps_exactly_the_best_of_the_exhaustive_one() {
+    // branch and bound on α1·M skips combinations that cannot be among the kept: the kept list
+    // is the head of the exhaustive ranking, candidate for candidate
+    let (c, f) = catalogs();
+    let req = rudder();
+    for t in [GearType::Spur, GearType::Helical] {
+        let p = problem(&req, f, c, t);
+        let all = snap::ranked(&p, c, t, usize::MAX);
+        let kept = snap::ranked(&p, c, t, snap::KEPT);
+        assert_eq!(kept.len(), snap::KEPT.min(all.len()));
+        for (a, b) in kept.iter().zip(&all) {
+            assert_eq!(a.assessment, b.assessment);
+        }
+    }
+}

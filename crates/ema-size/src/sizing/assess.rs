@@ -136,6 +136,11 @@ impl Assessment {
     }
 }
 
+/// Mass of a combination (kg): what the objective's α1 weighs, known before [`assess`].
+pub fn mass(screw: &Screw, gear: &Gear, brake: &Brake, motor: &Motor) -> f64 {
+    motor.mass + brake.mass + gear.mass() + screw.mass()
+}
+
 /// Assesses a candidate at every operating point of `points` (at least one): each
 /// constraint and each peak at its worst point.
 #[allow(clippy::too_many_arguments)]
@@ -282,7 +287,7 @@ fn assess_at(
             at,
         },
     ];
-    let mass = motor.mass + brake.mass + gear.mass() + screw.mass();
+    let mass = mass(screw, gear, brake, motor);
     Assessment {
         mass,
         peak_motor_torque,

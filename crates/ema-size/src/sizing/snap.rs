@@ -60,8 +60,15 @@ pub fn ranked(p: &Problem, c: &Catalogs, gear_type: GearType, keep: usize) -> Ve
         .collect();
     brakes.sort_by(|a, b| a.mass.total_cmp(&b.mass));
 
-    // (objective, peak current, screw, gear, brake, motor) of every feasible combination
+    // (objective, peak current, screw, gear, brake, motor) of every feasible combination that
+    // can be among the `keep` best: the objective α1·M + α2·i_peak is at least α1·M (weights
+    // and current ≥ 0), so a combination whose α1·M already exceeds the keep-th best
+    // objective found so far is not assessed (branch and bound; the result is the same)
     let mut found: Vec<(f64, f64, usize, usize, usize, usize)> = Vec::new();
+    // the `keep` smallest objectives so far, largest on top (non-negative f64s order as their
+    // bits)
+    let mut best: std::collections::BinaryHeap<u64> = std::collections::BinaryHeap::new();
+    let bounded = keep < usize::MAX && p.req.mass_weight >= 0.0 && p.req.current_weight >= 0.0;
     for (si, screw) in screws.iter().enumerate() {
         let screw_torque = p.geometry.rod_force * screw.ratio / screw.efficiency;
         for (gi, gear) in gears.iter().enumerate() {
@@ -75,6 +82,14 @@ pub fn ranked(p: &Problem, c: &Catalogs, gear_type: GearType, keep: usize) -> Ve
                 continue;
             };
             for (mi, motor) in motors.iter().enumerate() {
+                if bounded && best.len() >= keep {
+                    let bound =
+                        p.req.mass_weight * super::assess::mass(screw, gear, &brakes[bi], motor);
+                    let kth = f64::from_bits(*best.peek().expect("keep best"));
+                    if bound > kth {
+                        continue;
+                    }
+                }
                 let a = assess(
                     p.req,
                     &p.geometry,
@@ -87,6 +102,12 @@ pub fn ranked(p: &Problem, c: &Catalogs, gear_type: GearType, keep: usize) -> Ve
                 );
                 if a.feasible() {
                     found.push((a.objective, a.peak_current, si, gi, bi, mi));
+                    if bounded {
+                        best.push(a.objective.max(0.0).to_bits());
+                        if best.len() > keep {
+                            best.pop();
+                        }
+                    }
                 }
             }
         }
