@@ -66,6 +66,11 @@ impl EmaModel {
     /// steps), keeping the drive and the outputs consistent with them. A new brake command
     /// starts the coil's delay.
     pub fn set_inputs(&mut self, inputs: Inputs) {
+        // the same inputs again (an importer setting them before every step): the drive and
+        // the outputs already belong to them, bit for bit
+        if self.drive.is_some() && same_inputs(&inputs, &self.inputs) {
+            return;
+        }
         if let Some(a) = &self.actuator
             && inputs.brake_release != self.inputs.brake_release
         {
@@ -298,6 +303,29 @@ impl EmaModel {
     }
 }
 
+/// `a` and `b` are the same inputs bit for bit (a -0.0 for a 0.0 is a change: the outputs
+/// may show its sign).
+fn same_inputs(a: &Inputs, b: &Inputs) -> bool {
+    // exhaustive: a new input must be compared here too
+    let Inputs {
+        theta_ref,
+        hinge_moment,
+        supply_voltage,
+        temperature,
+        drive_enable,
+        brake_release,
+        damping_mode,
+    } = a;
+    let same = |x: &f64, y: &f64| x.to_bits() == y.to_bits();
+    same(theta_ref, &b.theta_ref)
+        && same(hinge_moment, &b.hinge_moment)
+        && same(supply_voltage, &b.supply_voltage)
+        && same(temperature, &b.temperature)
+        && *drive_enable == b.drive_enable
+        && *brake_release == b.brake_release
+        && *damping_mode == b.damping_mode
+}
+
 /// A design file's text as a TOML table; `Err` names `source`.
 fn parse_design(text: &str, source: &str) -> Result<toml::Table, String> {
     text.parse()
@@ -438,10 +466,17 @@ impl FmuModel for EmaModel {
             self.params.set_real(vr, value);
         } else {
             check_limits(vr, value, Inputs::limits(vr))?;
+            let unchanged = self
+                .inputs
+                .get_real(vr)
+                .is_some_and(|v| v.to_bits() == value.to_bits());
             if !self.inputs.set_real(vr, value) {
                 return Err(format!("value reference {vr} is not a settable Real"));
             }
-            self.refresh_outputs();
+            // the same value again: the drive and the outputs already belong to it
+            if !(unchanged && self.drive.is_some()) {
+                self.refresh_outputs();
+            }
         }
         Ok(())
     }
