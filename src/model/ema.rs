@@ -420,6 +420,13 @@ impl FmuModel for EmaModel {
     }
 
     fn get_real(&self, vr: u32) -> f64 {
+        // value references are unique across parameters, inputs and outputs: once initialised,
+        // the outputs (what importers read every step) are looked up first
+        if self.actuator.is_some()
+            && let Some(v) = self.outputs.get_real(vr)
+        {
+            return v;
+        }
         if let Some(v) = self
             .params
             .get_real(vr)

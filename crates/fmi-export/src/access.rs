@@ -203,10 +203,18 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// The variable of type `ty` with value reference `vr`.
+    #[inline]
     fn variable(&self, call: Call, ty: VarType, vr: u32) -> FmiResult<&'static VarInfo> {
-        if let Some(var) = M::variable(ty, vr) {
-            return Ok(var);
+        match M::variable(ty, vr) {
+            Some(var) => Ok(var),
+            None => Err(self.no_variable(call, ty, vr)),
         }
+    }
+
+    /// The error of [`Self::variable`] (off the hot path of every get and set).
+    #[cold]
+    #[inline(never)]
+    fn no_variable(&self, call: Call, ty: VarType, vr: u32) -> CallError {
         let message = match M::variables().iter().find(|v| v.vr == vr) {
             Some(other) => format!(
                 "value reference {vr} is not of type {ty:?} ({} is {:?})",
@@ -214,7 +222,7 @@ impl<M: FmuModel> Instance<M> {
             ),
             None => format!("unknown value reference {vr} for type {ty:?}"),
         };
-        Err(self.fail(call, message))
+        self.fail(call, message)
     }
 
     /// The variable, when its causality and variability let it be set in the current state.
