@@ -562,6 +562,7 @@ impl Actuator {
     }
 
     /// [`Actuator::stored_energy`] when the actuator length L(θ_s) (m) is already known.
+    #[inline(always)]
     pub fn stored_energy_at_length(&self, x: &State, length: f64) -> f64 {
         use ix::*;
         let (rp, rg, ls) = (self.pinion_radius, self.gear_radius, self.screw_ratio);
