@@ -136,7 +136,7 @@ impl Stages {
 }
 
 /// [`rk4_step`] written into `out`, with the stage buffers `b`.
-#[inline]
+#[inline(always)]
 fn rk4_into(
     a: &Actuator,
     d: &Drive,
@@ -162,8 +162,10 @@ fn rk4_into(
 
 /// An RK4 step from `p`, done again in [`REFINE`] parts when its energy-balance error
 /// exceeds the actuator's `solver_tolerance` (`depth` levels more at most); writes the point
-/// at its end into `end`.
+/// at its end into `end`. Inlined into its caller (so it is compiled with the caller's
+/// instruction set, see [`advance_cursor`]); the rare refinement is [`refine`]'s.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn advance(
     a: &Actuator,
     d: &Drive,
@@ -180,6 +182,22 @@ fn advance(
     if depth == 0 || balance_error(p, end) <= a.solver_tolerance {
         return;
     }
+    refine(a, d, p, end, h, g, depth, b);
+}
+
+/// The step of [`advance`] from `p` done again in [`REFINE`] parts.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn refine(
+    a: &Actuator,
+    d: &Drive,
+    p: &Point,
+    end: &mut Point,
+    h: f64,
+    g: &Expansion,
+    depth: u32,
+    b: &mut Stages,
+) {
     let part = h / REFINE as f64;
     let mut from = *p;
     for _ in 0..REFINE {
@@ -238,7 +256,41 @@ impl Cursor {
 /// communication step. Afterwards the cursor is at the end of the step (its point evaluated
 /// under the drive in force there); `false` if the state stopped being finite (the cursor is
 /// then spoilt: the caller drops it and keeps its old state).
+///
+/// On an x86-64 processor with AVX2 the substeps run in code compiled for it (the same
+/// operations in the same order, without fused multiply-adds: the same bits as the baseline
+/// x86-64 code, in fewer, wider instructions); elsewhere in the baseline code.
 pub fn advance_cursor(
+    a: &Actuator,
+    c: &mut Cursor,
+    after: Option<(f64, &Drive)>,
+    step: f64,
+    h_max: f64,
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, the only feature the function is compiled for
+        return unsafe { advance_cursor_avx2(a, c, after, step, h_max) };
+    }
+    advance_cursor_baseline(a, c, after, step, h_max)
+}
+
+/// [`advance_cursor_baseline`] compiled for AVX2 (no FMA: the same rounding).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn advance_cursor_avx2(
+    a: &Actuator,
+    c: &mut Cursor,
+    after: Option<(f64, &Drive)>,
+    step: f64,
+    h_max: f64,
+) -> bool {
+    advance_cursor_baseline(a, c, after, step, h_max)
+}
+
+/// [`advance_cursor`] for the instruction set of its caller.
+#[inline(always)]
+fn advance_cursor_baseline(
     a: &Actuator,
     c: &mut Cursor,
     after: Option<(f64, &Drive)>,
@@ -323,6 +375,36 @@ mod tests {
             a.evaluate_near(&x, &d, &a.rlc.expansion(0.0), &mut dx);
             assert!(dx.iter().all(|v| v.is_finite()), "{dx:?}");
         }
+    }
+
+    #[test]
+    fn the_avx2_substeps_give_the_baseline_bits() {
+        // advance_cursor picks code compiled for AVX2 where the processor has it; the
+        // baseline x86-64 code must give the same bits (no fused multiply-add, same order)
+        use crate::model::variables::{Inputs, Parameters};
+        let a = Actuator::new(&Parameters::default()).unwrap();
+        let u = Inputs {
+            theta_ref: 0.5,
+            hinge_moment: 3050.0,
+            ..Inputs::default()
+        };
+        let d = a.drive(&u, false);
+        let x = [0.0; N_STATE];
+        let g = a.rlc.expansion(0.0);
+        let (mut fast, mut baseline) = (Cursor::new(&a, &d, &x, g), Cursor::new(&a, &d, &x, g));
+        let bits = |c: &Cursor| {
+            let p = c.point();
+            let mut v: Vec<u64> = p.x.iter().chain(&p.dx).map(|v| v.to_bits()).collect();
+            v.push(p.stored.to_bits());
+            v
+        };
+        for _ in 0..300 {
+            assert!(advance_cursor(&a, &mut fast, None, 1e-3, 1e-4));
+            assert!(advance_cursor_baseline(&a, &mut baseline, None, 1e-3, 1e-4));
+            assert_eq!(bits(&fast), bits(&baseline));
+        }
+        // the case ran: the surface moved
+        assert!(fast.point().x[ix::SURFACE_ANGLE] > 0.05);
     }
 
     #[test]
