@@ -202,6 +202,28 @@ impl EmaModel {
         outputs: &Outputs,
         t: f64,
     ) -> Result<(), String> {
+        Self::check_solution(
+            &self.params,
+            &self.inputs,
+            self.stored_at_start,
+            a,
+            x,
+            outputs,
+            t,
+        )
+    }
+
+    /// [`EmaModel::check_validity`] from the fields it reads (so a step can check the point
+    /// where the solver's cursor holds it).
+    fn check_solution(
+        params: &Parameters,
+        inputs: &Inputs,
+        stored_at_start: f64,
+        a: &Actuator,
+        x: &State,
+        outputs: &Outputs,
+        t: f64,
+    ) -> Result<(), String> {
         if let Some(excess) = a.stops.excess(x[ix::SURFACE_ANGLE]) {
             return Err(format!(
                 "at t = {t} s the surface is at theta = {} rad, {excess:.4} rad beyond its stop \
@@ -212,15 +234,15 @@ impl EmaModel {
                 a.stops.min,
                 a.stops.max,
                 a.stops.deflection_limit,
-                self.inputs.hinge_moment
+                inputs.hinge_moment
             ));
         }
         let throughput = outputs.energy_supplied.abs()
             + outputs.work_load.abs()
             + outputs.energy_dissipated.abs()
             + outputs.energy_stored
-            + self.stored_at_start;
-        let allowed = self.params.energy_residual_tolerance * throughput + 1e-3;
+            + stored_at_start;
+        let allowed = params.energy_residual_tolerance * throughput + 1e-3;
         // a NaN residual fails too
         let balanced = outputs.energy_residual.abs() <= allowed;
         if !balanced {
@@ -232,9 +254,9 @@ impl EmaModel {
                  its validity",
                 outputs.energy_residual,
                 allowed,
-                self.params.energy_residual_tolerance,
+                params.energy_residual_tolerance,
                 throughput,
-                self.params.solver_step
+                params.solver_step
             ));
         }
         Ok(())
@@ -562,7 +584,6 @@ impl FmuModel for EmaModel {
             step,
             self.params.solver_step,
         );
-        let end = *cursor.point();
         if !finite {
             self.cursor = None;
             return Err(StepError::Error(format!(
@@ -579,16 +600,30 @@ impl FmuModel for EmaModel {
             }
             None => drive_now,
         };
-        let x = end.x;
-        let outputs =
-            Self::compute_outputs(&x, &end.dx, &end.flows, end.stored, self.stored_at_start);
-        if let Err(message) = self.check_validity(a, &x, &outputs, time + step) {
+        // the end point is read where the cursor holds it (no copy of the point)
+        let end = cursor.point();
+        let outputs = Self::compute_outputs(
+            &end.x,
+            &end.dx,
+            &end.flows,
+            end.stored,
+            self.stored_at_start,
+        );
+        if let Err(message) = Self::check_solution(
+            &self.params,
+            &self.inputs,
+            self.stored_at_start,
+            a,
+            &end.x,
+            &outputs,
+            time + step,
+        ) {
             self.cursor = None;
             return Err(StepError::Error(message));
         }
         self.outputs = outputs;
         self.rates = end.dx;
-        self.state = x;
+        self.state = end.x;
         self.time = time + step;
         self.armature = armature;
         self.drive = Some(drive_end);
