@@ -66,6 +66,11 @@ impl EmaModel {
     /// steps), keeping the drive and the outputs consistent with them. A new brake command
     /// starts the coil's delay.
     pub fn set_inputs(&mut self, inputs: Inputs) {
+        // the same inputs again (an importer setting them before every step): the drive and
+        // the outputs already belong to them, bit for bit
+        if self.drive.is_some() && same_inputs(&inputs, &self.inputs) {
+            return;
+        }
         if let Some(a) = &self.actuator
             && inputs.brake_release != self.inputs.brake_release
         {
@@ -197,6 +202,28 @@ impl EmaModel {
         outputs: &Outputs,
         t: f64,
     ) -> Result<(), String> {
+        Self::check_solution(
+            &self.params,
+            &self.inputs,
+            self.stored_at_start,
+            a,
+            x,
+            outputs,
+            t,
+        )
+    }
+
+    /// [`EmaModel::check_validity`] from the fields it reads (so a step can check the point
+    /// where the solver's cursor holds it).
+    fn check_solution(
+        params: &Parameters,
+        inputs: &Inputs,
+        stored_at_start: f64,
+        a: &Actuator,
+        x: &State,
+        outputs: &Outputs,
+        t: f64,
+    ) -> Result<(), String> {
         if let Some(excess) = a.stops.excess(x[ix::SURFACE_ANGLE]) {
             return Err(format!(
                 "at t = {t} s the surface is at theta = {} rad, {excess:.4} rad beyond its stop \
@@ -207,15 +234,15 @@ impl EmaModel {
                 a.stops.min,
                 a.stops.max,
                 a.stops.deflection_limit,
-                self.inputs.hinge_moment
+                inputs.hinge_moment
             ));
         }
         let throughput = outputs.energy_supplied.abs()
             + outputs.work_load.abs()
             + outputs.energy_dissipated.abs()
             + outputs.energy_stored
-            + self.stored_at_start;
-        let allowed = self.params.energy_residual_tolerance * throughput + 1e-3;
+            + stored_at_start;
+        let allowed = params.energy_residual_tolerance * throughput + 1e-3;
         // a NaN residual fails too
         let balanced = outputs.energy_residual.abs() <= allowed;
         if !balanced {
@@ -227,9 +254,9 @@ impl EmaModel {
                  its validity",
                 outputs.energy_residual,
                 allowed,
-                self.params.energy_residual_tolerance,
+                params.energy_residual_tolerance,
                 throughput,
-                self.params.solver_step
+                params.solver_step
             ));
         }
         Ok(())
@@ -296,6 +323,29 @@ impl EmaModel {
         }
         out
     }
+}
+
+/// `a` and `b` are the same inputs bit for bit (a -0.0 for a 0.0 is a change: the outputs
+/// may show its sign).
+fn same_inputs(a: &Inputs, b: &Inputs) -> bool {
+    // exhaustive: a new input must be compared here too
+    let Inputs {
+        theta_ref,
+        hinge_moment,
+        supply_voltage,
+        temperature,
+        drive_enable,
+        brake_release,
+        damping_mode,
+    } = a;
+    let same = |x: &f64, y: &f64| x.to_bits() == y.to_bits();
+    same(theta_ref, &b.theta_ref)
+        && same(hinge_moment, &b.hinge_moment)
+        && same(supply_voltage, &b.supply_voltage)
+        && same(temperature, &b.temperature)
+        && *drive_enable == b.drive_enable
+        && *brake_release == b.brake_release
+        && *damping_mode == b.damping_mode
 }
 
 /// A design file's text as a TOML table; `Err` names `source`.
@@ -392,6 +442,13 @@ impl FmuModel for EmaModel {
     }
 
     fn get_real(&self, vr: u32) -> f64 {
+        // value references are unique across parameters, inputs and outputs: once initialised,
+        // the outputs (what importers read every step) are looked up first
+        if self.actuator.is_some()
+            && let Some(v) = self.outputs.get_real(vr)
+        {
+            return v;
+        }
         if let Some(v) = self
             .params
             .get_real(vr)
@@ -438,10 +495,17 @@ impl FmuModel for EmaModel {
             self.params.set_real(vr, value);
         } else {
             check_limits(vr, value, Inputs::limits(vr))?;
+            let unchanged = self
+                .inputs
+                .get_real(vr)
+                .is_some_and(|v| v.to_bits() == value.to_bits());
             if !self.inputs.set_real(vr, value) {
                 return Err(format!("value reference {vr} is not a settable Real"));
             }
-            self.refresh_outputs();
+            // the same value again: the drive and the outputs already belong to it
+            if !(unchanged && self.drive.is_some()) {
+                self.refresh_outputs();
+            }
         }
         Ok(())
     }
@@ -520,7 +584,6 @@ impl FmuModel for EmaModel {
             step,
             self.params.solver_step,
         );
-        let end = *cursor.point();
         if !finite {
             self.cursor = None;
             return Err(StepError::Error(format!(
@@ -537,16 +600,30 @@ impl FmuModel for EmaModel {
             }
             None => drive_now,
         };
-        let x = end.x;
-        let outputs =
-            Self::compute_outputs(&x, &end.dx, &end.flows, end.stored, self.stored_at_start);
-        if let Err(message) = self.check_validity(a, &x, &outputs, time + step) {
+        // the end point is read where the cursor holds it (no copy of the point)
+        let end = cursor.point();
+        let outputs = Self::compute_outputs(
+            &end.x,
+            &end.dx,
+            &end.flows,
+            end.stored,
+            self.stored_at_start,
+        );
+        if let Err(message) = Self::check_solution(
+            &self.params,
+            &self.inputs,
+            self.stored_at_start,
+            a,
+            &end.x,
+            &outputs,
+            time + step,
+        ) {
             self.cursor = None;
             return Err(StepError::Error(message));
         }
         self.outputs = outputs;
         self.rates = end.dx;
-        self.state = x;
+        self.state = end.x;
         self.time = time + step;
         self.armature = armature;
         self.drive = Some(drive_end);
