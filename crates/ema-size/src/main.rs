@@ -495,6 +495,11 @@ fn size(
         None => requirements::rudder(),
     };
     req.gear_types = gear_types(gear, &req);
+    // the model's <ModelStructure> (derived by probing the model, the same for every design)
+    // is worked out beside the sizing instead of after it
+    let structure = std::thread::spawn(|| {
+        fmu_package::model_structure();
+    });
     let lib = library(library_path)?;
     let cat = load_catalogs(catalogs)?;
     let fits = fit::fit(&cat)?;
@@ -506,6 +511,9 @@ fn size(
         None => "the rudder case embedded in ema-size (cases/rudder.toml)".to_string(),
     };
     let case_file = fmu_package::case_file(&outcome.case, &source);
+    if let Err(panic) = structure.join() {
+        std::panic::resume_unwind(panic);
+    }
     fmu_package::write_fmu_as(
         &dir.join("EMA.fmu"),
         &chosen.params,
