@@ -80,25 +80,12 @@ impl Text {
 impl GearList {
     fn gears(&self, doc: &Document) -> Result<Vec<GearType>, InputError> {
         let span = self.raw.span();
-        let Raw::Array(items) = self.raw.get_ref() else {
-            return Err(doc.at(
-                &span,
-                format!(
-                    "expected {}; found {}",
-                    Self::expected(),
-                    self.raw.get_ref().found()
-                ),
-            ));
-        };
-        if items.is_empty() {
-            return Err(doc.at(
-                &span,
-                format!(
-                    "the gear list is empty; give at least one of {}",
-                    valid_gears()
-                ),
-            ));
-        }
+        let items = doc.array_items(&self.raw, &Self::expected(), || {
+            format!(
+                "the gear list is empty; give at least one of {}",
+                valid_gears()
+            )
+        })?;
         let mut gears: Vec<GearType> = Vec::new();
         for item in items {
             let err = |message: String| doc.at_item(&span, &item.span(), message);

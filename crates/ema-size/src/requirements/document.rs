@@ -2,7 +2,7 @@
 //! (`toml::de::DeTable`, toml's public span API), the structure check against the schema's
 //! key lists, and [`InputError`], which names the file, line, key and what was expected.
 
-use super::schema::{CaseFile, Entry, Key};
+use super::schema::{CaseFile, Entry, Key, Raw};
 use serde::Deserialize;
 use std::fmt;
 use std::ops::Range;
@@ -107,6 +107,27 @@ impl<'a> Document<'a> {
     ) -> InputError {
         let key = self.key_of(array).unwrap_or_default();
         self.err(Some(self.line_of(item.start)), &key, message)
+    }
+
+    /// The elements of the array value `raw`; an error naming its line and key when it is not
+    /// an array (`expected` says what was) or is empty (`empty` says what to give).
+    pub fn array_items<'r>(
+        &self,
+        raw: &'r Spanned<Raw>,
+        expected: &str,
+        empty: impl FnOnce() -> String,
+    ) -> Result<&'r [Spanned<Raw>], InputError> {
+        let span = raw.span();
+        let Raw::Array(items) = raw.get_ref() else {
+            return Err(self.at(
+                &span,
+                format!("expected {expected}; found {}", raw.get_ref().found()),
+            ));
+        };
+        if items.is_empty() {
+            return Err(self.at(&span, empty()));
+        }
+        Ok(items)
     }
 
     /// The key whose value has this span.

@@ -180,22 +180,9 @@ impl<D: Dim> QList<D> {
     /// The SI values of the elements, each with its span; errors name the element's line.
     fn values(&self, doc: &Document) -> Result<Vec<(f64, Range<usize>)>, InputError> {
         let span = self.raw.span();
-        let Raw::Array(items) = self.raw.get_ref() else {
-            return Err(doc.at(
-                &span,
-                format!(
-                    "expected {}; found {}",
-                    Self::expected(),
-                    self.raw.get_ref().found()
-                ),
-            ));
-        };
-        if items.is_empty() {
-            return Err(doc.at(
-                &span,
-                format!("the array is empty; expected {}", Self::expected()),
-            ));
-        }
+        let items = doc.array_items(&self.raw, &Self::expected(), || {
+            format!("the array is empty; expected {}", Self::expected())
+        })?;
         items
             .iter()
             .map(|item| {
@@ -217,22 +204,9 @@ impl Directions {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        let Raw::Array(items) = self.raw.get_ref() else {
-            return Err(doc.at(
-                &span,
-                format!(
-                    "expected {}; found {}",
-                    Self::expected(),
-                    self.raw.get_ref().found()
-                ),
-            ));
-        };
-        if items.is_empty() {
-            return Err(doc.at(
-                &span,
-                format!("the list is empty; give at least one of {}", valid()),
-            ));
-        }
+        let items = doc.array_items(&self.raw, &Self::expected(), || {
+            format!("the list is empty; give at least one of {}", valid())
+        })?;
         let mut out = Vec::new();
         for item in items {
             let err = |message: String| doc.at_item(&span, &item.span(), message);
