@@ -120,6 +120,15 @@ impl Condition {
 }
 
 impl Envelope {
+    /// The smallest and largest of `load_fractions` (the list is never empty).
+    pub fn load_range(&self) -> (f64, f64) {
+        self.load_fractions
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &f| {
+                (a.min(f), b.max(f))
+            })
+    }
+
     /// The signed load fractions of the envelope: 0 once, every other fraction per direction
     /// in the order written (> 0 opposing, < 0 aiding).
     pub fn loads(&self) -> Vec<f64> {

@@ -79,12 +79,7 @@ pub fn operating_point(target: &Target, seed: u64, index: u64) -> Condition {
     };
     let temperature = between(env.temperature.0, env.temperature.1);
     let voltage = between(env.voltage.0, env.voltage.1);
-    let (smallest, largest) = env
-        .load_fractions
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &f| {
-            (a.min(f), b.max(f))
-        });
+    let (smallest, largest) = env.load_range();
     let magnitude = between(smallest, largest);
     let pick = between(0.0, env.load_directions.len() as f64);
     let direction = env.load_directions[(pick as usize).min(env.load_directions.len() - 1)];
@@ -231,12 +226,7 @@ impl Context {
                 .collect(),
             condition: {
                 let e = &r.envelope;
-                let (lo, hi) = e
-                    .load_fractions
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &f| {
-                        (a.min(f), b.max(f))
-                    });
+                let (lo, hi) = e.load_range();
                 format!(
                     "a {}° step against a step hinge moment at an operating point drawn for each \
                      sample from the case's [envelope]: temperature uniform in {} … {} °C, bus \
