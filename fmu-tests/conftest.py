@@ -560,6 +560,17 @@ def ema_size_exe() -> pathlib.Path:
     return exe
 
 
+@pytest.fixture(scope="session")
+def sized(tmp_path_factory):
+    """`ema-size size` on the embedded rudder case, once per session: the folder with EMA.fmu,
+    EMA.ssp, report.json and verification.csv (the tests only read it)."""
+    out = tmp_path_factory.mktemp("rudder")
+    done = subprocess.run([str(ema_size_exe()), "size", "--out", str(out)], capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr
+    return out
+
+
 class Comparison(NamedTuple):
     """What ``ema-size compare`` said: exit code 0 all inside, 3 some variable outside its
     tube, 2 bad input; its report on stdout, errors on stderr; the plots it wrote."""

@@ -11,7 +11,7 @@ import zipfile
 import pytest
 
 from conftest import DEG, piecewise_input, simulate, step_figures
-from test_stamp import sized, stamped  # noqa: F401  (module fixtures: one sizing run)
+from test_stamp import stamped  # noqa: F401  (the stamped FMU of conftest.sized)
 
 KELVIN = 273.15
 

@@ -18,7 +18,6 @@ importers at hand.
 """
 import pathlib
 import shutil
-import subprocess
 import zipfile
 
 import numpy as np
@@ -26,19 +25,9 @@ import pytest
 from fmpy import extract, read_model_description
 
 from conftest import (CASE_DT, CASE_HINGE_MOMENT, CASE_STOP, CASE_THETA_REF, case_study_input,
-                      ema_size_exe, isolated, simulate)
+                      isolated, simulate)
 
 STEP_NS = 1_000_000
-
-
-@pytest.fixture(scope="module")
-def sized(tmp_path_factory):
-    """`ema-size size` on the embedded rudder case: EMA.fmu and EMA.ssp."""
-    out = tmp_path_factory.mktemp("rudder-ssp")
-    done = subprocess.run([str(ema_size_exe()), "size", "--out", str(out)], capture_output=True,
-                          text=True)
-    assert done.returncode == 0, done.stderr
-    return out
 
 
 @pytest.fixture(scope="module")

@@ -2,9 +2,7 @@
 start values are what the binary holds after instantiation (read from its resources/), and
 simulating it reproduces the in-process verification the tool reported."""
 import json
-import os
 import pathlib
-import subprocess
 
 import numpy as np
 import pytest
@@ -13,19 +11,6 @@ from fmpy.util import read_csv
 from fmpy.validation import validate_fmu
 
 from conftest import Slave, simulate, piecewise_input, step_figures
-
-REPO = pathlib.Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture(scope="module")
-def sized(tmp_path_factory):
-    """Runs `ema-size size` on the embedded rudder case into a temporary folder."""
-    exe = pathlib.Path(os.environ.get("EMA_SIZE", REPO / "target" / "release" / "ema-size"))
-    assert exe.exists(), f"{exe} is missing: build it with `cargo build --release`"
-    out = tmp_path_factory.mktemp("rudder")
-    done = subprocess.run([str(exe), "size", "--out", str(out)], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    return out
 
 
 @pytest.fixture(scope="module")
