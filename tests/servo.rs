@@ -411,6 +411,7 @@ fn the_baseline_gains_are_the_tuning_rules_applied_to_the_baseline() {
         &Targets {
             surface_rate: 38f64.to_radians(),
             max_rate: 40f64.to_radians(),
+            avg_rate: 32f64.to_radians(),
             deflection_range: (0.0, TARGET),
             hinge_moment: LOAD,
             supply_voltage: 270.0,

@@ -89,18 +89,31 @@ pub const RING_ALLOWANCE: f64 = 0.75;
 /// How long the design model runs the large step (s): the acceleration and the ring of the
 /// surface mode (its decay time is tens of ms on the cases here).
 pub const RING_WINDOW: f64 = 0.4;
-/// Longest command filter time the ring rule may ask, as a multiple of the spare-torque one.
-pub const RING_FILTER_CAP: f64 = 4.0;
+/// What the loops' tracking under load and at the envelope's extremes may take from the
+/// shaped command's 15–85 % average rate: the shaping keeps its average this fraction above
+/// the required avg_rate. Engineering assumption.
+pub const AVG_RATE_MARGIN: f64 = 0.03;
+/// Share of the settling time the longest command filter the ring rule may ask leaves to the
+/// loops' lag behind the shaped command (the response settles after the shaped command when
+/// the filter is long: 17 ms of 0.96 s, 1.8 %, on generated case 8 of seed 15). Engineering
+/// assumption.
+pub const SETTLING_LAG_SHARE: f64 = 0.03;
+/// First bracket of the ring rule's filter time, as a multiple of the spare-torque one (the
+/// bracket grows to the longest filter that settles in time when the answer is beyond it).
+pub const RING_BRACKET: f64 = 4.0;
 /// Bisection steps of the ring rule's filter time (2^-8 of the bracket).
 const RING_BISECTIONS: usize = 8;
 
 /// What the loops are designed for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Targets {
-    /// Surface rate the slew should reach (rad/s).
+    /// Surface rate the slew should reach (rad/s): the fastest slew the design uses.
     pub surface_rate: f64,
     /// Surface rate the response must never exceed (rad/s; ≥ `surface_rate`).
     pub max_rate: f64,
+    /// Lower limit of the step's 15–85 % average rate (rad/s, ema-brief §6.1): the shaped
+    /// command must average [`AVG_RATE_MARGIN`] above it, which bounds the command filter.
+    pub avg_rate: f64,
     /// Deflection range (rad): smallest and largest commanded angle.
     pub deflection_range: (f64, f64),
     /// Design hinge moment (N·m).
@@ -115,15 +128,19 @@ pub struct Targets {
 
 /// The shaped command's step from rest (rate limiter at the surface rate `rate`, linear with
 /// bandwidth [`COMMAND_BANDWIDTH_RATIO`]/τ_f below it, then two first-order stages
-/// `filter_time` τ_f): the time it first reaches 98 % of `step` (s). The shaped command is
-/// monotone (critically damped stages of a monotone input), so that first crossing is its
-/// settling time. `filter_time` 0 is the kinematic limit (infinite acceleration: a ramp at
-/// `rate`).
-fn shaped_step(step: f64, rate: f64, filter_time: f64) -> f64 {
+/// `filter_time` τ_f): the times (s) it first reaches each fraction of `step` in `fractions`
+/// (ascending, each < 1). The shaped command is monotone (critically damped stages of a
+/// monotone input), so the first crossing of 98 % is its settling time. `filter_time` 0 is the
+/// kinematic limit (infinite acceleration: a ramp at `rate`).
+fn shaped_crossings<const N: usize>(
+    step: f64,
+    rate: f64,
+    filter_time: f64,
+    fractions: [f64; N],
+) -> [f64; N] {
     let step = step.abs();
-    let target = 0.98 * step;
     if filter_time <= 0.0 {
-        return target / rate;
+        return fractions.map(|f| f * step / rate);
     }
     let tau = filter_time;
     let k_r = COMMAND_BANDWIDTH_RATIO / tau;
@@ -138,30 +155,69 @@ fn shaped_step(step: f64, rate: f64, filter_time: f64) -> f64 {
     let add = |a: [f64; 3], b: [f64; 3], k: f64| std::array::from_fn(|i| a[i] + k * b[i]);
     let h = tau / 200.0;
     let (mut x, mut t) = ([0.0; 3], 0.0);
-    loop {
+    let mut times = [f64::NAN; N];
+    let mut next_crossing = 0;
+    while next_crossing < N {
         let k1 = f(x);
         let k2 = f(add(x, k1, 0.5 * h));
         let k3 = f(add(x, k2, 0.5 * h));
         let k4 = f(add(x, k3, h));
         let next: [f64; 3] =
             std::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-        if next[2] >= target {
-            return t + h * (target - x[2]) / (next[2] - x[2]);
+        while next_crossing < N && next[2] >= fractions[next_crossing] * step {
+            let target = fractions[next_crossing] * step;
+            times[next_crossing] = t + h * (target - x[2]) / (next[2] - x[2]);
+            next_crossing += 1;
         }
         x = next;
         t += h;
     }
+    times
+}
+
+/// The 15–85 % average rate (rad/s, ema-brief §6.1) of the shaped command's `step` (rad) at
+/// `rate` with filter time `filter_time`: the average the response follows with its speed
+/// feed-forward (less its tracking under load: [`AVG_RATE_MARGIN`]).
+pub fn shaped_average_rate(step: f64, rate: f64, filter_time: f64) -> f64 {
+    let [t15, t85] = shaped_crossings(step, rate, filter_time, [0.15, 0.85]);
+    0.70 * step.abs() / (t85 - t15)
+}
+
+/// The longest command filter time (s) from `tau0` on whose shaped `step` at `rate` both
+/// settles within `settling_time` ([`settling_floor`]) and averages at least `need` (rad/s,
+/// [`shaped_average_rate`]): both worsen as τ_f grows, so it is a bisection (to 1 %).
+/// `tau0` itself when it already misses either.
+pub fn longest_filter(step: f64, rate: f64, settling_time: f64, need: f64, tau0: f64) -> f64 {
+    let ok = |tau: f64| {
+        let [t15, t85, t98] = shaped_crossings(step, rate, tau, [0.15, 0.85, 0.98]);
+        t98 <= settling_time && 0.70 * step.abs() / (t85 - t15) >= need
+    };
+    if !ok(tau0) {
+        return tau0;
+    }
+    let (mut lo, mut hi) = (tau0, 2.0 * tau0);
+    while ok(hi) {
+        if hi > settling_time {
+            return hi;
+        }
+        (lo, hi) = (hi, 2.0 * hi);
+    }
+    while hi - lo > 0.01 * lo {
+        let mid = 0.5 * (lo + hi);
+        if ok(mid) { lo = mid } else { hi = mid }
+    }
+    lo
 }
 
 /// The settling floor of the command shaping (s): the time the shaped command
-/// ([`shaped_step`]: rate limiter at `rate`, two filter stages `filter_time`) takes to reach
+/// ([`shaped_crossings`]: rate limiter at `rate`, two filter stages `filter_time`) takes to reach
 /// the 2 % band of a `step` (rad) from rest. The loops follow the shaped command with its
 /// speed feed-forward, so the surface settles with it (the rudder baseline: floor 0.842 s,
 /// settling 0.820 s at the design point: the band is about the final value, which a load
 /// deflects towards the start). The one rule the sizing's pre-check
 /// (`ema_size::sizing::reference`) and [`design`] both use.
 pub fn settling_floor(step: f64, rate: f64, filter_time: f64) -> f64 {
-    shaped_step(step, rate, filter_time)
+    shaped_crossings(step, rate, filter_time, [0.98])[0]
 }
 
 /// The shortest command filter time τ_f (s) whose shaped slew at `rate` plus the ring of the
@@ -500,14 +556,20 @@ impl Plant {
         let inertia = a.motor_shaft_inertia
             + a.screw_shaft_inertia / (n_gear * n_gear)
             + (a.rod_mass + a.surface_inertia / (arm0 * arm0)) / (motor_per_rod * motor_per_rod);
-        // surface on its attachment in series with one nut flank
+        // surface on its attachment in series with one nut flank, damped by the attachment's
+        // damper as if the flank were rigid: with the loops' damping of the drive side, the
+        // ring on the rudder decays at least that fast; where the screw takes most of the
+        // mode's deflection (a stiff attachment) the ring decays slower than this (the
+        // attachment's damper sees only its share), and the verification's slew correction
+        // (`ema_size::sizing`) lowers the slew by what it measures
         let k_series = 1.0 / (1.0 / a.attachment_stiffness + 1.0 / a.screw.stiffness);
+        let c_series = a.attachment_damping;
         let n2 = motor_per_rod * motor_per_rod;
         Plant {
             inertia,
             surface_inertia: a.surface_inertia / (arm0 * arm0 * n2),
             mode_stiffness: k_series / n2,
-            mode_damping: a.attachment_damping / n2,
+            mode_damping: c_series / n2,
             motor_per_rod,
             surface_mode: arm0 * (k_series / a.surface_inertia).sqrt(),
             arm0,
@@ -596,17 +658,25 @@ impl DesignSlew<'_> {
         peak
     }
 
-    /// `tau0` when its peak rate is within `bound`, else the shortest filter time that is
-    /// (bisection between `tau0` and [`RING_FILTER_CAP`] × `tau0`; the cap when even that
-    /// rings over).
-    fn filter_time(&self, tau0: f64, bound: f64) -> f64 {
+    /// `Ok(tau0)` when its peak rate is within `bound`, else `Ok` of the shortest filter time
+    /// that is (bisection between `tau0` and [`RING_BRACKET`]·`tau0`, or `cap` when that is
+    /// longer and the shorter bracket rings over); `Err` of `cap` (at least `tau0`) when even
+    /// that rings over.
+    fn filter_time(&self, tau0: f64, cap: f64, bound: f64) -> Result<f64, f64> {
         if self.peak_rate(tau0) <= bound {
-            return tau0;
+            return Ok(tau0);
         }
-        let (mut lo, mut hi) = (tau0, RING_FILTER_CAP * tau0);
-        if self.peak_rate(hi) > bound {
-            return hi;
-        }
+        // the bracket [τ0, RING_BRACKET·τ0] when it holds the answer (the answer may then be
+        // beyond `cap`: the caller finds it settles too late), else [τ0, cap]
+        let first = RING_BRACKET * tau0;
+        let hi = if self.peak_rate(first) <= bound {
+            first
+        } else if cap > first && self.peak_rate(cap) <= bound {
+            cap
+        } else {
+            return Err(cap.max(tau0));
+        };
+        let (mut lo, mut hi) = (tau0, hi);
         for _ in 0..RING_BISECTIONS {
             let mid = 0.5 * (lo + hi);
             if self.peak_rate(mid) <= bound {
@@ -615,8 +685,24 @@ impl DesignSlew<'_> {
                 lo = mid
             }
         }
-        hi
+        Ok(hi)
     }
+}
+
+/// The command shaping for one slew rate: its filter time and what it gives.
+#[derive(Debug, Clone, Copy)]
+struct Shaping {
+    /// Slew (rate-limiter) rate Ω_max (rad/s).
+    rate: f64,
+    /// Command filter time τ_f (s).
+    filter_time: f64,
+    /// The design model's slew plus the ring exceeds the ring rule's bound even at the
+    /// longest filter that settles in time and keeps the average rate ([`longest_filter`]).
+    rings_over: bool,
+    /// Settling of the shaped command ([`settling_floor`], s).
+    floor: f64,
+    /// 15–85 % average rate of the shaped command ([`shaped_average_rate`], rad/s).
+    average: f64,
 }
 
 /// Designs the gains for the actuator described by `p`.
@@ -701,10 +787,12 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
     // the ring of the design hinge-moment step: the shaped command reaches its rate only once
     // the surface mode's ring has decayed into the room below the rate limit
     let j2 = plant.surface_inertia;
+    let need = t.avg_rate * (1.0 + AVG_RATE_MARGIN);
+    let rate = t.surface_rate;
     let slew = DesignSlew {
         plant: &plant,
         step: lo.abs().max(hi.abs()) * arm0,
-        rate_limit: t.surface_rate,
+        rate_limit: rate,
         ring_amplitude: t.hinge_moment.abs() / (a.surface_inertia * plant.surface_mode),
         ring_decay: plant.mode_damping / (2.0 * j2),
         omega_c,
@@ -714,26 +802,38 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
         torque_limit,
         position_gain: omega_p * n,
     };
-    let rate_bound = t.max_rate - RING_ALLOWANCE * (t.max_rate - t.surface_rate);
-    let filter_time = slew.filter_time(torque_filter_time, rate_bound);
-    // the shaping the motor and the ring allow must settle the step in time
-    let floor = settling_floor(t.step, t.surface_rate, filter_time);
-    if floor > t.settling_time {
-        return Err(format!(
-            "settling floor {floor:.3} s > required settling time {:.3} s: the {:.2} deg step \
-             at {:.2} deg/s with the command filter {:.1} ms (the shortest the motor's spare \
-             torque, {spare_torque:.2} N.m at the motor, and the ring of the surface mode after \
-             the hinge-moment step allow) settles its shaped command in {floor:.3} s",
-            t.settling_time,
-            t.step.to_degrees(),
-            t.surface_rate.to_degrees(),
-            filter_time * 1e3,
-            spare_torque = spare / ACCELERATION_SHARE,
-        ));
+    let bound = t.max_rate - RING_ALLOWANCE * (t.max_rate - rate);
+    // the longest filter that settles in time (leaving the loops' lag its share) and keeps
+    // the average rate: when the design
+    // model rings over even with it, the shaping goes ahead with it (the model bounds the ring
+    // at its worst phase: the verification measures it, and its slew correction,
+    // `ema_size::sizing`, lowers the slew by what it finds)
+    let cap = longest_filter(
+        t.step,
+        rate,
+        (1.0 - SETTLING_LAG_SHARE) * t.settling_time,
+        need,
+        torque_filter_time,
+    );
+    let (filter_time, rings_over) = match slew.filter_time(torque_filter_time, cap, bound) {
+        Ok(tau) => (tau, false),
+        Err(tau) => (tau, true),
+    };
+    let shaped = Shaping {
+        rate,
+        filter_time,
+        rings_over,
+        floor: settling_floor(t.step, rate, filter_time),
+        average: shaped_average_rate(t.step, rate, filter_time),
+    };
+    // the shaping the motor and the ring allow must settle the step in time and keep the
+    // average rate
+    if shaped.floor > t.settling_time || shaped.average < need {
+        return Err(unshapeable(t, &shaped, need, spare / ACCELERATION_SHARE));
     }
 
     Ok(Gains {
-        ctrl_rate_limit: t.surface_rate,
+        ctrl_rate_limit: rate,
         ctrl_command_bandwidth: COMMAND_BANDWIDTH_RATIO / filter_time,
         ctrl_command_filter_time: filter_time,
         ctrl_position_gain: omega_p * n,
@@ -748,6 +848,47 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
     })
 }
 
+/// Why the command shaping does not fit (the target rate's shaping `fastest`, the average
+/// rate's need `need` in rad/s, the motor's spare torque at the motor in N·m): its settling
+/// floor against the required settling time first (both numbers), then the ring and the
+/// average rate.
+fn unshapeable(t: &Targets, fastest: &Shaping, need: f64, spare_torque: f64) -> String {
+    let deg = f64::to_degrees;
+    let mut why = format!(
+        "settling floor {:.3} s {} required settling time {:.3} s: the {:.2} deg step at {:.2} \
+         deg/s with the command filter {:.1} ms (the shortest the motor's spare torque, \
+         {spare_torque:.2} N.m at the motor, and the ring of the surface mode after the \
+         hinge-moment step allow) settles its shaped command in {:.3} s",
+        fastest.floor,
+        if fastest.floor > t.settling_time {
+            ">"
+        } else {
+            "<="
+        },
+        t.settling_time,
+        deg(t.step),
+        deg(fastest.rate),
+        fastest.filter_time * 1e3,
+        fastest.floor,
+    );
+    if fastest.rings_over {
+        why += &format!(
+            "; even that filter's slew plus the ring exceeds {:.2} deg/s (max_rate {:.2} deg/s \
+             less the ring rule's allowance)",
+            deg(t.max_rate - RING_ALLOWANCE * (t.max_rate - fastest.rate)),
+            deg(t.max_rate)
+        );
+    }
+    if fastest.average < need {
+        why += &format!(
+            "; its 15-85 % average rate {:.2} deg/s is below the {:.2} deg/s the avg_rate needs",
+            deg(fastest.average),
+            deg(need)
+        );
+    }
+    why
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -756,6 +897,7 @@ mod tests {
         Targets {
             surface_rate: 38f64.to_radians(),
             max_rate: 40f64.to_radians(),
+            avg_rate: 32f64.to_radians(),
             deflection_range: (0.0, 30f64.to_radians()),
             hinge_moment: 3050.0,
             supply_voltage: 270.0,
@@ -802,6 +944,65 @@ mod tests {
             ..rudder()
         };
         assert!(design(&p, &just).is_ok());
+    }
+
+    #[test]
+    fn the_shaped_average_rate_and_the_longest_filter_it_allows() {
+        let (step, rate) = (30f64.to_radians(), 38f64.to_radians());
+        // a ramp averages its rate; the filter's lag lowers the average of a step, more for a
+        // short step than for a long one
+        assert!((shaped_average_rate(step, rate, 0.0) - rate).abs() < 1e-12);
+        let averages: Vec<f64> = [0.01, 0.05, 0.2]
+            .iter()
+            .map(|&tau| shaped_average_rate(step, rate, tau))
+            .collect();
+        assert!(averages.windows(2).all(|w| w[1] < w[0]) && averages[0] < rate);
+        assert!(
+            shaped_average_rate(step / 4.0, rate, 0.05) < averages[1],
+            "{averages:?}"
+        );
+        // the longest filter meets both limits and one 3 % longer misses one of them
+        let (settling, need) = (0.9, 33f64.to_radians());
+        let tau = longest_filter(step, rate, settling, need, 0.01);
+        let meets = |tau: f64| {
+            settling_floor(step, rate, tau) <= settling
+                && shaped_average_rate(step, rate, tau) >= need
+        };
+        eprintln!("longest filter {tau}");
+        assert!(meets(tau) && !meets(1.03 * tau), "{tau}");
+        // a start that already misses is returned as it is
+        assert_eq!(longest_filter(step, rate, 0.5, need, 0.01), 0.01);
+    }
+
+    #[test]
+    fn an_average_rate_the_shaped_command_cannot_keep_is_refused_with_both_numbers() {
+        let p = Parameters::default();
+        let shaped = shaped_average_rate(
+            30f64.to_radians(),
+            38f64.to_radians(),
+            p.ctrl_command_filter_time,
+        );
+        // the rudder's 32 deg/s is kept; an avg_rate whose need (+3 %) is above what the
+        // shaped command averages is refused, naming both
+        assert!(
+            shaped > 32f64.to_radians() * (1.0 + AVG_RATE_MARGIN),
+            "{shaped}"
+        );
+        let close = Targets {
+            avg_rate: shaped / (1.0 + AVG_RATE_MARGIN) * 1.001,
+            ..rudder()
+        };
+        let e = design(&p, &close).unwrap_err();
+        assert!(
+            e.contains(&format!("{:.2} deg/s", shaped.to_degrees())),
+            "{e}"
+        );
+        assert!(e.contains("average rate"), "{e}");
+        let kept = Targets {
+            avg_rate: shaped / (1.0 + AVG_RATE_MARGIN) * 0.999,
+            ..rudder()
+        };
+        assert!(design(&p, &kept).is_ok());
     }
 
     #[test]

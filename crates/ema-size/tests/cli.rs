@@ -227,10 +227,22 @@ fn a_five_type_run_lists_every_gear_type_with_its_verdict_in_stdout_and_both_rep
     assert!(worm_row.contains("**infeasible**"), "{worm_row}");
 }
 
-/// The rudder case with an average rate only the verification sees it cannot meet: the sizing
-/// designs the slew for 95 % of max_rate, and 39 deg/s (97.5 %) is beyond the shaped command.
-fn unreachable_average_rate(dir: &Path) -> PathBuf {
-    case_with(dir, "avg_rate = \"32 deg/s\"", "avg_rate = \"39 deg/s\"")
+/// The rudder case with a small-signal overshoot limit no servo meets and the sizing does not
+/// design for: 1e-15 % (the designed responses are critically damped, and overshoot by about
+/// 1e-12 % in floating point). Every other figure a requirement changes in the rudder is now
+/// seen before the verification (the average rate by the servo design, the steady-state error
+/// by the installation check, the maximum rate by the slew correction).
+fn unreachable_overshoot(dir: &Path) -> PathBuf {
+    let text = ema_size::requirements::RUDDER_TOML;
+    let at = text
+        .find("[small_signal]")
+        .expect("the rudder case has [small_signal]");
+    let (head, tail) = text.split_at(at);
+    assert!(tail.contains("overshoot = \"10 %\""));
+    let p = dir.join("case.toml");
+    let tail = tail.replacen("overshoot = \"10 %\"", "overshoot = \"1e-15 %\"", 1);
+    std::fs::write(&p, format!("{head}{tail}")).unwrap();
+    p
 }
 
 /// `ema-size size case --gear spur --out d`, which must exit 3: its stderr.
@@ -250,10 +262,10 @@ fn size_spur_exits_3(case: &Path, d: &Path) -> String {
 #[test]
 fn a_design_that_fails_a_requirement_exits_3_and_says_which_and_by_how_much() {
     let d = temp("verify-fail");
-    let case = unreachable_average_rate(&d);
+    let case = unreachable_overshoot(&d);
     let e = size_spur_exits_3(&case, &d);
     assert!(
-        e.contains("fails verification") && e.contains("average rate") && e.contains('%'),
+        e.contains("fails verification") && e.contains("overshoot") && e.contains('%'),
         "{e}"
     );
     // the reports are still written, marking the failure
@@ -267,7 +279,7 @@ fn a_design_that_fails_a_requirement_exits_3_and_says_which_and_by_how_much() {
 #[test]
 fn a_failing_design_is_never_ema_fmu_and_is_ema_failed_fmu_with_keep_failed() {
     let d = temp("failing-fmu");
-    let case = unreachable_average_rate(&d);
+    let case = unreachable_overshoot(&d);
     // an earlier passing run left its FMU and SSP package in the folder
     let o = ema_size(&["size", "--gear", "spur", "--out", d.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));

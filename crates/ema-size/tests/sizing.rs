@@ -575,3 +575,42 @@ fn an_installation_that_cannot_reach_the_stops_is_named() {
         other => panic!("{other:?}"),
     }
 }
+
+/// Issue 15: the rate limit holds under full load where the surface rings on a screw that takes
+/// most of the mode's deflection (generated case 11 of seed 15: 139 N.m, 1.19 kg.m2 on a
+/// 224 N/um attachment; its 14 mm screw is the softer spring, so the attachment's damper sees
+/// little of the ring, which decays at about 2/s). Before the slew correction the design slewed
+/// at 95 % of max_rate and peaked at 48 deg/s against 37 deg/s with an aiding load; now the
+/// servo slews slower, within the average rate's need, and every corner keeps max_rate.
+#[test]
+fn the_slew_leaves_room_for_a_slowly_decaying_ring_under_full_load() {
+    let (c, f) = catalogs();
+    let mut req = ema_size::requirements::generate::case(15, 11).requirements;
+    req.gear_types = vec![GearType::Spur];
+    let o = sizing::size_in(&req, c, f, Scope::Envelope).expect("sizes");
+    let d = o.chosen();
+    let v = &d.verification;
+    assert!(v.pass, "{:?}", v.failed_checks());
+    let slew = d.params.ctrl_rate_limit;
+    eprintln!(
+        "slew {:.2} deg/s (max_rate {:.1}, avg_rate {:.1})",
+        slew.to_degrees(),
+        req.max_rate.to_degrees(),
+        req.avg_rate.to_degrees()
+    );
+    assert!(slew < 0.95 * req.max_rate - 1e-9 && slew > req.avg_rate);
+    for k in &v.envelope {
+        assert!(
+            k.max_rate_deg_s <= req.max_rate.to_degrees(),
+            "{}: {}",
+            k.name,
+            k.max_rate_deg_s
+        );
+        assert!(
+            k.avg_rate_deg_s >= req.avg_rate.to_degrees(),
+            "{}: {}",
+            k.name,
+            k.avg_rate_deg_s
+        );
+    }
+}

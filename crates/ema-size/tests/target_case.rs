@@ -13,7 +13,10 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 /// The rudder case, renamed `slow`, with a settling time of 1.6 s and a maximum rate of
-/// 25 deg/s (the rudder's: 0.85 s, 40 deg/s).
+/// 25 deg/s (the rudder's: 0.85 s, 40 deg/s), and half its hinge moment (1500 N.m): the
+/// surface's ring after the full 3050 N.m step (about 21 deg/s on the attachment and more with
+/// the screw) leaves no slew room below 25 deg/s (ema-brief §7: well-posed only below 2/3 of
+/// the maximum rate), which the sizing names as kinematics.
 fn slow_case_text() -> String {
     let mut t = RUDDER_TOML.replacen("name = \"rudder\"", "name = \"slow\"", 1);
     for (from, to) in [
@@ -21,6 +24,7 @@ fn slow_case_text() -> String {
         ("max_rate = \"40 deg/s\"", "max_rate = \"25 deg/s\""),
         ("avg_rate = \"32 deg/s\"", "avg_rate = \"20 deg/s\""),
         ("stop_time = \"1.5 s\"", "stop_time = \"2 s\""),
+        ("hinge_moment = \"3050 N.m\"", "hinge_moment = \"1500 N.m\""),
     ] {
         assert!(t.contains(from), "{from}");
         t = t.replacen(from, to, 1);

@@ -107,6 +107,12 @@ impl SizingError {
 
 /// Real combinations tried in order of objective until one passes verification.
 pub const VERIFY_ATTEMPTS: usize = 5;
+/// How many times a candidate whose large steps miss only the maximum rate is redesigned for a
+/// lower slew ([`slew_corrected`]).
+pub const SLEW_CORRECTIONS: usize = 3;
+/// Room below max_rate the corrected slew keeps beyond the measured excess, as a fraction of
+/// max_rate (the excess is not exactly linear in the slew). Engineering assumption.
+pub const SLEW_CORRECTION_MARGIN: f64 = 0.01;
 
 fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
     values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -251,9 +257,9 @@ pub fn size_gear_type(
             run,
         })
     };
-    // each candidate first on the cheap screen (its large steps, stopping at the first
-    // failing condition); the full verification for one that passes it, reusing those runs
-    // a candidate whose servo cannot be designed (its shaping settles too late:
+    // each candidate first on its large steps (slew-corrected when only the maximum rate
+    // fails: slew_corrected); the full verification for one that passes them, reusing those
+    // runs. A candidate whose servo cannot be designed (its shaping settles too late:
     // SizingError::Infeasible) or that the FMU refuses (stamp::parameters:
     // SizingError::Simulation, no importer could load it) is passed over; when every one is,
     // the first one's reason is the error
@@ -266,17 +272,31 @@ pub fn size_gear_type(
         }
         Err(e) => Err(e),
     };
+    // the first candidate whose slew the ring bounds, and whether every one tried was
+    let mut ring_bound = None;
+    let mut all_ring_bound = true;
     for cand in candidates.iter().take(VERIFY_ATTEMPTS) {
         let Some(params) = stamped(cand)? else {
             continue;
         };
-        let Some(screened) = verify::screen(req, cand, &params, scope) else {
-            continue;
-        };
-        let d = design(cand, params, Some(screened))?;
-        if d.verification.pass {
-            return Ok(d);
+        match slew_corrected(req, cand, params, scope)? {
+            Slewed::Passed(params, screened) => {
+                let d = design(cand, *params, Some(screened))?;
+                if d.verification.pass {
+                    return Ok(d);
+                }
+                all_ring_bound = false;
+            }
+            Slewed::Failed => all_ring_bound = false,
+            Slewed::RingBound(e) => {
+                ring_bound.get_or_insert(e);
+            }
         }
+    }
+    // every candidate tried rings over the slew the settling and the average rate need: the
+    // kinematics with the ring, not a failing design
+    if all_ring_bound && let Some(e) = ring_bound {
+        return Err(e);
     }
     // none verified: report the best candidate that has a servo and that the FMU accepts,
     // with its failed checks
@@ -286,6 +306,169 @@ pub fn size_gear_type(
         }
     }
     Err(passed_over.expect("every candidate passed over"))
+}
+
+/// What the large steps of a stamped candidate gave ([`slew_corrected`]).
+enum Slewed {
+    /// They pass in every condition: the parameters (slew corrected or not) and the runs.
+    Passed(Box<ema::model::variables::Parameters>, verify::LargeSteps),
+    /// A figure other than the maximum rate fails at the stamped slew.
+    Failed,
+    /// The ring of the surface mode leaves a slew too slow for the settling time or the
+    /// average rate: [`Cause::Kinematics`] with the measured numbers.
+    RingBound(SizingError),
+}
+
+/// The stamped candidate `c` (its parameters `params`) with the slew its large steps allow:
+/// when they pass in every condition of `scope`, as stamped; when the maximum rate is the only
+/// figure they miss (the ring of the surface mode after the hinge-moment step adding to the
+/// slew more than the servo's design model predicts: a ring that decays slower, on a screw
+/// that takes most of the mode's deflection), the servo redesigned for a slew lower by the
+/// measured excess plus [`SLEW_CORRECTION_MARGIN`] of max_rate, at most [`SLEW_CORRECTIONS`]
+/// times. When the lowered slew misses the settling time or the average rate, or goes below
+/// the average rate, the ring bounds the slew: [`Slewed::RingBound`], naming the slew, the
+/// ring's excess where it was measured, and the settling the slew gives (the "settling floor"
+/// the remedy reads).
+fn slew_corrected(
+    req: &Requirements,
+    cand: &snap::Candidate,
+    mut params: ema::model::variables::Parameters,
+    scope: Scope,
+) -> Result<Slewed, SizingError> {
+    let deg = f64::to_degrees;
+    // what the correction aims at: the case, with its average rate lowered to a slew the ring
+    // leaves when that is below it (to measure what such a slew gives: the remedy's number)
+    let mut goal = req.clone();
+    let mut excess: Option<(f64, String)> = None;
+    let below_average = |goal: &Requirements| {
+        format!(
+            "below the required average rate {:.2} deg/s{}",
+            deg(req.avg_rate),
+            if goal.avg_rate < req.avg_rate {
+                ""
+            } else {
+                " (not simulated)"
+            }
+        )
+    };
+    for correction in 0..=SLEW_CORRECTIONS {
+        let steps = verify::large_steps(&goal, cand, &params, scope)?;
+        let worst = |f: fn(&outcome::ConditionResult) -> f64| {
+            steps.iter().map(|(r, _)| f(r)).fold(f64::NAN, f64::max)
+        };
+        if steps.iter().all(|(r, _)| r.pass) {
+            let Some((peak, at)) = &excess else {
+                return Ok(Slewed::Passed(Box::new(params), steps));
+            };
+            if goal.avg_rate >= req.avg_rate {
+                return Ok(Slewed::Passed(Box::new(params), steps));
+            }
+            // every figure but the case's average rate holds at the slew the ring leaves
+            let average = -worst(|r| -r.avg_rate_deg_s);
+            return Ok(Slewed::RingBound(ring_bound(
+                req,
+                params.ctrl_rate_limit,
+                (*peak, at),
+                format!(
+                    "below the required average rate {:.2} deg/s: at that slew the slowest \
+                     corner averages {average:.2} deg/s, and every other figure holds",
+                    deg(req.avg_rate)
+                ),
+            )));
+        }
+        let failing = |name: &str| {
+            steps
+                .iter()
+                .flat_map(|(r, _)| &r.checks)
+                .any(|k| !k.pass && k.name == name)
+        };
+        let rate_only = steps
+            .iter()
+            .flat_map(|(r, _)| &r.checks)
+            .all(|k| k.pass || k.name == verify::MAX_RATE_CHECK);
+        if let Some((peak, at)) = &excess
+            && (failing(verify::SETTLING_CHECK) || failing(verify::AVG_RATE_CHECK))
+        {
+            // the slower slew the ring asked misses the settling or the average rate
+            let settling = worst(|r| r.settling_time_s);
+            let why = if failing(verify::SETTLING_CHECK) {
+                format!(
+                    "settling floor {settling:.3} s > required settling time {:.3} s (the \
+                     slowest corner's settling at that slew)",
+                    req.settling_time
+                )
+            } else {
+                below_average(&goal)
+            };
+            return Ok(Slewed::RingBound(ring_bound(
+                req,
+                params.ctrl_rate_limit,
+                (*peak, at),
+                why,
+            )));
+        }
+        if !rate_only || correction == SLEW_CORRECTIONS {
+            return Ok(match &excess {
+                Some((peak, at)) if goal.avg_rate < req.avg_rate => Slewed::RingBound(ring_bound(
+                    req,
+                    params.ctrl_rate_limit,
+                    (*peak, at),
+                    below_average(&goal),
+                )),
+                _ => Slewed::Failed,
+            });
+        }
+        let (peak, at) = steps
+            .iter()
+            .map(|(r, _)| (r.max_rate_deg_s.to_radians(), r.name.clone()))
+            .fold((0.0, String::new()), |a, b| if b.0 > a.0 { b } else { a });
+        excess.get_or_insert((peak, at.clone()));
+        let slew =
+            params.ctrl_rate_limit - (peak - req.max_rate) - SLEW_CORRECTION_MARGIN * req.max_rate;
+        if slew <= 0.0 {
+            return Ok(Slewed::Failed);
+        }
+        // a slew below the average rate's need: aim at the average it can give
+        let room =
+            (1.0 + ema::model::tuning::AVG_RATE_MARGIN) * (1.0 + remedy::AVG_RATE_REMEDY_MARGIN);
+        goal.avg_rate = goal.avg_rate.min(slew / room);
+        params = match stamp::parameters_slewing(&goal, cand, slew) {
+            Ok(p) => p,
+            Err(SizingError::Infeasible { detail, .. }) => {
+                return Ok(Slewed::RingBound(ring_bound(
+                    req,
+                    slew,
+                    (peak, &at),
+                    detail,
+                )));
+            }
+            Err(e) => return Err(e),
+        };
+    }
+    Ok(Slewed::Failed)
+}
+
+/// [`Cause::Kinematics`]: the ring of the surface mode after the hinge-moment step, measured
+/// as the peak rate `peak` (rad/s) in condition `at`, leaves the slew `slew` (rad/s), which
+/// `gives` (the settling, or why no servo is designed for it).
+fn ring_bound(
+    req: &Requirements,
+    slew: f64,
+    (peak, at): (f64, &str),
+    gives: String,
+) -> SizingError {
+    SizingError::Infeasible {
+        cause: Cause::Kinematics,
+        constraint: "max_rate with the ring after the hinge-moment step".into(),
+        detail: format!(
+            "the surface's ring on its attachment and screw after the hinge-moment step peaks \
+             the rate at {:.2} deg/s against max_rate {:.2} deg/s ({at}); the slew that leaves \
+             it room, {:.2} deg/s: {gives}",
+            peak.to_degrees(),
+            req.max_rate.to_degrees(),
+            slew.to_degrees()
+        ),
+    }
 }
 
 /// The bill of materials of candidate `c`: each item with its mass, rating, and peak load and

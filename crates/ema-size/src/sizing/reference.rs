@@ -89,7 +89,16 @@ impl Reference {
             });
         }
         let slew = req.step_command.abs() / rate;
-        let accel_time = (0.5 * (req.settling_time - slew)).clamp(0.01, 0.2);
+        // the servo's filter τ_f ≈ accel_time/(e·ACCELERATION_SHARE) when the motor's spare
+        // torque is what this acceleration asks (model::tuning: the shaped command's peak
+        // acceleration Ω/(e·τ_f) takes that share of it); the 15-85 % average of the shaped
+        // step must stay above the avg_rate's need, which bounds τ_f, so the acceleration time
+        let need = req.avg_rate * (1.0 + tuning::AVG_RATE_MARGIN);
+        let slack = 0.5 * (req.settling_time - slew);
+        let average = std::f64::consts::E
+            * tuning::ACCELERATION_SHARE
+            * tuning::longest_filter(req.step_command, rate, f64::INFINITY, need, 1e-3);
+        let accel_time = slack.min(average).clamp(0.01, 0.2);
         Ok(Reference {
             rate,
             accel_time,

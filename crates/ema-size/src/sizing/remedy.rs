@@ -7,7 +7,9 @@
 //!   highest of the pre-check's, [`super::reference::settling_floor`], and those the error
 //!   states for the servo of each gear type), rounded up to the millisecond (and `stop_time`
 //!   moved by as much, so the run still outlasts the settling); 10 % more settling time when
-//!   no floor above the requirement is known;
+//!   no floor above the requirement is known. When the ring after the hinge-moment step leaves
+//!   a slew below the average rate (`sizing::ring_bound`), `response.avg_rate` at what the
+//!   slowest corner averages at that slew;
 //! - [`Cause::Installation`]: `installation.attachment_stiffness` at the stiffness the check
 //!   names ([`super::installation::stiffness_that_would_do`]), rounded up to 0.1 N/µm;
 //! - [`Cause::Bus`]: the other bus class of MIL-STD-704 (28 V ↔ 270 V), with its normal range
@@ -20,6 +22,12 @@ use crate::requirements::Requirements;
 
 /// Margin above the settling floor of a kinematics remedy (fraction).
 pub const SETTLING_MARGIN: f64 = 0.02;
+
+/// Margin below the slew the ring leaves of the average rate the slew correction aims at, and
+/// of an average-rate remedy when that slew was not simulated (fraction): the slowest corner's
+/// average falls short of the slew by the filter's lag and the loops' tracking. Engineering
+/// assumption.
+pub const AVG_RATE_REMEDY_MARGIN: f64 = 0.05;
 
 /// One change of the case file: `section.key` and its new value as a case file writes it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -45,6 +53,35 @@ fn stated_floors(detail: &str) -> impl Iterator<Item = f64> + '_ {
         .filter_map(|rest| rest.split(" s").next()?.parse().ok())
 }
 
+/// What an error's detail states of a slew the ring leaves below the average rate
+/// (`sizing::ring_bound`): for each gear type, the average rate (rad/s) the slowest corner
+/// measured at that slew when it was simulated ("the slowest corner averages {x} deg/s"),
+/// else the slew itself ("the slew that leaves it room, {x} deg/s") less the servo's margins.
+fn ring_bound_averages(detail: &str) -> impl Iterator<Item = f64> + '_ {
+    let room = (1.0 + ema::model::tuning::AVG_RATE_MARGIN) * (1.0 + AVG_RATE_REMEDY_MARGIN);
+    let number = |s: &str, after: &str| -> Option<f64> {
+        s.split(after)
+            .nth(1)?
+            .split(" deg/s")
+            .next()?
+            .parse::<f64>()
+            .ok()
+    };
+    detail
+        .split("the slew that leaves it room, ")
+        .skip(1)
+        .filter_map(move |rest| {
+            let this = rest.split(';').next()?;
+            if !this.contains("below the required average rate") {
+                return None;
+            }
+            let slew = || this.split(" deg/s").next()?.parse::<f64>().ok();
+            number(this, "the slowest corner averages ")
+                .or_else(|| Some(slew()? / room))
+                .map(f64::to_radians)
+        })
+}
+
 /// The changes of case `req` that remove the cause of `error`; empty for
 /// [`Cause::CatalogueRange`] and for errors that are not [`SizingError::Infeasible`].
 pub fn remedy(req: &Requirements, error: &SizingError) -> Vec<Change> {
@@ -52,6 +89,15 @@ pub fn remedy(req: &Requirements, error: &SizingError) -> Vec<Change> {
         return Vec::new();
     };
     match cause {
+        Cause::Kinematics if ring_bound_averages(detail).next().is_some() => {
+            // the ring leaves a slew below the average rate: the lowest average any gear type
+            // stated for it, rounded down to 0.1 deg/s
+            let avg = ring_bound_averages(detail).fold(f64::INFINITY, f64::min);
+            vec![change(
+                "response.avg_rate",
+                format!("{:.1} deg/s", (avg.to_degrees() * 10.0).floor() / 10.0),
+            )]
+        }
         Cause::Kinematics => {
             // the highest floor any gear type stated (the pre-check's, or the one of the servo
             // its motor allows), never below the pre-check's

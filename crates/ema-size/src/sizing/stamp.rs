@@ -75,10 +75,22 @@ fn series(ks: &[f64]) -> f64 {
 /// designed for them (`model::tuning`). `Err(SizingError::Simulation)` when the FMU refuses the
 /// result ([`EmaModel::check_design`]): no importer could load it.
 pub fn parameters(req: &Requirements, c: &Candidate) -> Result<Parameters, SizingError> {
+    parameters_slewing(req, c, super::reference::RATE_FRACTION * req.max_rate)
+}
+
+/// [`parameters`] with the servo designed for the slew rate `surface_rate` (rad/s) instead of
+/// the reference's ([`super::reference::RATE_FRACTION`] of max_rate): the slew the
+/// verification's correction asks (`sizing::slew_corrected`).
+pub fn parameters_slewing(
+    req: &Requirements,
+    c: &Candidate,
+    surface_rate: f64,
+) -> Result<Parameters, SizingError> {
     let mut p = design_parameters(req, c)?;
     let targets = Targets {
-        surface_rate: super::reference::RATE_FRACTION * req.max_rate,
+        surface_rate,
         max_rate: req.max_rate,
+        avg_rate: req.avg_rate,
         deflection_range: req.deflection_range,
         hinge_moment: req.hinge_moment,
         supply_voltage: req.supply_voltage,

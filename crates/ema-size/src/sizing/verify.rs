@@ -68,7 +68,7 @@ fn large_step_inputs(req: &Requirements, c: &Condition) -> Inputs {
 pub fn response_checks(req: &Requirements, f: &StepFigures) -> Vec<Check> {
     vec![
         Check::new(
-            "settling time (2 %)",
+            SETTLING_CHECK,
             f.settling_time,
             Relation::AtMost,
             req.settling_time,
@@ -89,14 +89,14 @@ pub fn response_checks(req: &Requirements, f: &StepFigures) -> Vec<Check> {
             "%",
         ),
         Check::new(
-            "max deflection rate",
+            MAX_RATE_CHECK,
             f.max_rate.to_degrees(),
             Relation::AtMost,
             req.max_rate.to_degrees(),
             "deg/s",
         ),
         Check::new(
-            "15-85 % average rate",
+            AVG_RATE_CHECK,
             f.avg_rate.to_degrees(),
             Relation::AtLeast,
             req.avg_rate.to_degrees(),
@@ -104,6 +104,11 @@ pub fn response_checks(req: &Requirements, f: &StepFigures) -> Vec<Check> {
         ),
     ]
 }
+
+/// Names of the step-response checks the slew correction reads (ema-brief §6.1).
+pub const MAX_RATE_CHECK: &str = "max deflection rate";
+pub const SETTLING_CHECK: &str = "settling time (2 %)";
+pub const AVG_RATE_CHECK: &str = "15-85 % average rate";
 
 /// The large step in condition `c`: its figures, peaks and checks, and the run.
 fn large_step(
@@ -369,7 +374,7 @@ pub fn verify(
     verify_in(req, c, params, Scope::Envelope)
 }
 
-/// The large steps of a candidate that passed [`screen`]: each condition's result and run, in
+/// The large steps of a candidate ([`large_steps`]): each condition's result and run, in
 /// the order of the scope's conditions, for [`verify_screened`] to reuse.
 pub type LargeSteps = Vec<(ConditionResult, Run)>;
 
@@ -380,20 +385,18 @@ fn conditions_of(req: &Requirements, scope: Scope) -> Vec<Condition> {
     }
 }
 
-/// A cheap first look before [`verify_in`]: the case's large step in the conditions of
-/// `scope`, in parallel, stopping at the first condition that misses a check (rayon's
-/// short-circuiting collect into an `Option`). `None` means [`verify_in`] would fail too;
-/// `Some` holds the large steps, which pass (the small steps and the frequency response are
-/// still to be checked: [`verify_screened`]).
-pub fn screen(
+/// The case's large step in every condition of `scope`, in parallel: the first look at a
+/// candidate before [`verify_screened`] (which reuses these runs), and what the slew
+/// correction (`sizing::slew_corrected`) reads the peak rate from.
+pub fn large_steps(
     req: &Requirements,
     c: &Candidate,
     params: &Parameters,
     scope: Scope,
-) -> Option<LargeSteps> {
+) -> Result<LargeSteps, SimulationError> {
     conditions_of(req, scope)
         .par_iter()
-        .map(|k| large_step(req, c, params, k).ok().filter(|(r, _)| r.pass))
+        .map(|k| large_step(req, c, params, k))
         .collect()
 }
 
@@ -408,7 +411,7 @@ pub fn verify_in(
     verify_screened(req, c, params, scope, None)
 }
 
-/// [`verify_in`], reusing the large steps [`screen`] ran when given (the same conditions, the
+/// [`verify_in`], reusing the large steps [`large_steps`] ran when given (the same conditions, the
 /// same runs: simulating them again would give them bit for bit).
 pub fn verify_screened(
     req: &Requirements,
