@@ -156,9 +156,11 @@ def test_every_case_of_the_corpus_passes_or_names_a_true_cause(case):
 
 def open_failure(v: Verdict) -> bool:
     """The open cause of issue 15 that the tool does not yet overcome on every generated case:
-    a design sized for the case that its own verification fails (exit 3, no cause: mostly the
-    maximum rate under the full aiding hinge moment, where the surface's ring on its attachment
-    adds to the slew). The tool writes no EMA.fmu for it and says which check fails."""
+    a design sized for the case that its own verification fails (exit 3, no cause: the heavy
+    270 V surfaces whose only motors are estimated windings at their peak-torque limit, which
+    cannot brake the full aiding hinge moment, so the rate exceeds max_rate with another figure
+    and the slew correction does not apply). The tool writes no EMA.fmu for it and says which
+    check fails."""
     return v.returncode == 3 and v.cause is None and "fails verification" in v.output
 
 
@@ -167,7 +169,7 @@ def test_generated_cases_pass_or_name_a_true_cause(index):
     case = generated()[index]
     v = verdict(case)
     if open_failure(v):
-        pytest.xfail(f"open (issue 15, rate under full aiding load): {v.describe()[:600]}")
+        pytest.xfail(f"open (issue 15, design fails its verification): {v.describe()[:600]}")
     if v.cause is not None:
         assert v.cause in CAUSES, v.describe()
         if not (v.relaxed is not None and v.relaxed.passed):
@@ -189,8 +191,9 @@ def pass_rate() -> tuple[int, int]:
     return len(passed), len(posed)
 
 
-# measured on this seed when the corpus test was written (issue 15): 21 of 33
-REGRESSION_FLOOR = 0.6
+# measured on this seed: 21 of 33 when the corpus test was written (issue 15), 30 of 33 once the
+# servo left the surface's ring room below max_rate and heavy 270 V cases got estimated windings
+REGRESSION_FLOOR = 0.9
 
 
 def test_the_well_posed_generated_cases_pass_no_less_often_than_measured():
@@ -198,10 +201,11 @@ def test_the_well_posed_generated_cases_pass_no_less_often_than_measured():
     assert passed >= REGRESSION_FLOOR * posed
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15 open: 21 of 33 well-posed generated cases pass; "
-                   "the maximum rate under the full aiding hinge moment (the surface ring on soft "
-                   "attachments) and causes that are not the only one stop the others; strict, so "
-                   "this test says when the target is reached")
+@pytest.mark.xfail(strict=True, reason="issue 15 open: 30 of 33 well-posed generated cases pass; "
+                   "three heavy 270 V surfaces (6.4-7.5 kN.m at 62-76 deg/s) stop on the motor: "
+                   "no catalogue torque (a true catalogue-range exit, no case change) or an "
+                   "estimated winding at its peak torque that cannot brake the aiding load; "
+                   "strict, so this test says when the target is reached")
 def test_at_least_95_percent_of_the_well_posed_generated_cases_pass():
     passed, posed = pass_rate()
     assert passed >= 0.95 * posed

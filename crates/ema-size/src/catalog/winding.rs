@@ -29,6 +29,13 @@
 //!   item is marked as an estimate ([`Motor::estimate`], its model and source say so) and
 //!   is used only where no real winding of that frame suits the bus. A frame whose rated
 //!   voltage is not printed gets none (no reference voltage).
+//! - **Second pass.** When no design on the real windings (and the estimates above) reaches
+//!   the speed it needs on the bus (the sizing's constraint "peak motor speed" binds: a
+//!   [`crate::sizing::Cause::Bus`] or catalogue-range exit), the sizing tries again with an
+//!   estimated winding for every frame all of whose windings are rated above the bus
+//!   ([`Rewinding::EveryFrameAbove`]): a frame the catalogue lists only for a 679 V DC link
+//!   runs at 37 % of its speed on 250 V, while its maker winds frames for lower networks too.
+//!   Real windings stay first: the second pass runs only when the first finds no design.
 
 use super::Motor;
 
@@ -100,10 +107,27 @@ pub fn rewound(m: &Motor, n: f64, bus_voltage: f64) -> Motor {
     }
 }
 
-/// The motors a case on a bus of `supply` V may use: every catalogue row insulated for it, in
-/// catalogue order, then one estimated winding for each frame none of whose rows suits the
-/// bus (see the module docs), in the order of the frames' first rows.
+/// Which frames get an estimated winding ([`for_bus_with`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rewinding {
+    /// Only a frame none of whose catalogued windings suits the bus (the module docs): the
+    /// sizing's first pass, real windings first.
+    WhereNoneSuits,
+    /// Every frame whose windings are all rated above the bus: the sizing's second pass, when
+    /// no catalogued winding reaches the speed a design needs on the bus (a 270 V case whose
+    /// torque only frames rated for a 679 V DC link give, at 37 % of their rated speed).
+    EveryFrameAbove,
+}
+
+/// The motors a case on a bus of `supply` V may use ([`for_bus_with`] where none suits).
 pub fn for_bus(motors: &[Motor], supply: f64) -> Vec<Motor> {
+    for_bus_with(motors, supply, Rewinding::WhereNoneSuits)
+}
+
+/// The motors a case on a bus of `supply` V may use: every catalogue row insulated for it, in
+/// catalogue order, then one estimated winding for each frame `rewinding` names (see the
+/// module docs), in the order of the frames' first rows.
+pub fn for_bus_with(motors: &[Motor], supply: f64, rewinding: Rewinding) -> Vec<Motor> {
     let mut out: Vec<Motor> = motors
         .iter()
         .filter(|m| insulated_for(m, supply))
@@ -115,7 +139,13 @@ pub fn for_bus(motors: &[Motor], supply: f64) -> Vec<Motor> {
             continue;
         }
         let frame: Vec<&Motor> = motors.iter().filter(|o| same_frame(o, m)).collect();
-        if frame.iter().any(|o| suits(o, supply)) {
+        let rewind = match rewinding {
+            Rewinding::WhereNoneSuits => !frame.iter().any(|o| suits(o, supply)),
+            Rewinding::EveryFrameAbove => frame
+                .iter()
+                .all(|o| o.rated_bus_voltage.is_some_and(|u| u > supply)),
+        };
+        if !rewind {
             continue;
         }
         let Some(reference) = frame
@@ -213,5 +243,29 @@ mod tests {
         let out = for_bus(&[a, c], 28.0);
         assert_eq!(out.len(), 3);
         assert_eq!(out[2].estimate.as_ref().unwrap().reference_model, "C");
+    }
+
+    #[test]
+    fn the_second_pass_rewinds_every_frame_rated_above_the_bus() {
+        let hv = motor("HV", 1.0, Some(679.0), 2.0);
+        let mid = motor("MID", 0.5, Some(270.0), 3.0);
+        let unknown = motor("U", 1.0, None, 4.0);
+        let all = [hv, mid, unknown];
+        // first pass on 270 V: 679 V suits (within 3x), no estimate
+        assert_eq!(for_bus(&all, 270.0).len(), 3);
+        // second pass: the 679 V frame gets a 270 V winding; the frame rated for the bus and
+        // the one whose rating is not printed get none
+        let out = for_bus_with(&all, 270.0, Rewinding::EveryFrameAbove);
+        let names: Vec<&str> = out.iter().map(|m| m.model.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "HV",
+                "MID",
+                "U",
+                "HV (winding estimated for 270 V: K_T x0.398)"
+            ]
+        );
+        assert_eq!(out[3].rated_bus_voltage, Some(270.0));
     }
 }

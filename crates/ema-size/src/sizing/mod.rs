@@ -30,6 +30,7 @@ pub mod stamp;
 pub mod verify;
 
 use crate::catalog::fit::Fits;
+use crate::catalog::winding::Rewinding;
 use crate::catalog::{Catalogs, GearType};
 use crate::error::SimulationError;
 use crate::requirements::Requirements;
@@ -186,6 +187,19 @@ pub fn problem_in<'a>(
     gear_type: GearType,
     scope: Scope,
 ) -> Result<Problem<'a>, SizingError> {
+    problem_rewound(req, c, fits, gear_type, scope, Rewinding::WhereNoneSuits)
+}
+
+/// [`problem_in`] with the motors of the bus estimated by `rewinding`
+/// ([`crate::catalog::winding::for_bus_with`]).
+pub fn problem_rewound<'a>(
+    req: &'a Requirements,
+    c: &Catalogs,
+    fits: &'a Fits,
+    gear_type: GearType,
+    scope: Scope,
+    rewinding: Rewinding,
+) -> Result<Problem<'a>, SizingError> {
     let gear_fits = fits.gear(gear_type).ok_or_else(|| {
         SizingError::Input(format!(
             "no fit for {gear_type} gears (none in the catalogue)"
@@ -193,7 +207,7 @@ pub fn problem_in<'a>(
     })?;
     // what the installation allows, then what the kinematics allow: before any actuator
     installation::check(req)?;
-    let motors = crate::catalog::winding::for_bus(&c.motors, req.supply_voltage);
+    let motors = crate::catalog::winding::for_bus_with(&c.motors, req.supply_voltage, rewinding);
     if motors.is_empty() && !c.motors.is_empty() {
         return Err(SizingError::Infeasible {
             cause: Cause::Bus,
@@ -223,7 +237,10 @@ pub fn problem_in<'a>(
 
 /// Sizes the actuator for one gear type: continuous optimum, snap, stamp, verification, all
 /// in `scope`; the next real combination is verified when one fails (up to
-/// [`VERIFY_ATTEMPTS`]).
+/// [`VERIFY_ATTEMPTS`]). On the catalogue's windings first; when no combination of them
+/// reaches the motor speed the bus allows ([`speed_bound`]), again with an estimated winding
+/// for the bus of every frame rated above it ([`Rewinding::EveryFrameAbove`]), whose outcome
+/// (a design or its own cause) is then the answer.
 pub fn size_gear_type(
     req: &Requirements,
     c: &Catalogs,
@@ -231,7 +248,34 @@ pub fn size_gear_type(
     gear_type: GearType,
     scope: Scope,
 ) -> Result<Design, SizingError> {
-    let problem = problem_in(req, c, fits, gear_type, scope)?;
+    match size_rewound(req, c, fits, gear_type, scope, Rewinding::WhereNoneSuits) {
+        Err(e) if speed_bound(&e) => {
+            size_rewound(req, c, fits, gear_type, scope, Rewinding::EveryFrameAbove)
+        }
+        outcome => outcome,
+    }
+}
+
+/// Whether `e` says no real combination reaches the motor speed it needs on the bus: the
+/// constraint [`snap::BUS_CONSTRAINT`] binds ([`Cause::Bus`] or [`Cause::CatalogueRange`]).
+fn speed_bound(e: &SizingError) -> bool {
+    matches!(
+        e,
+        SizingError::Infeasible { cause: Cause::Bus | Cause::CatalogueRange, constraint, .. }
+            if constraint == snap::BUS_CONSTRAINT
+    )
+}
+
+/// [`size_gear_type`] on the motors `rewinding` gives.
+fn size_rewound(
+    req: &Requirements,
+    c: &Catalogs,
+    fits: &Fits,
+    gear_type: GearType,
+    scope: Scope,
+    rewinding: Rewinding,
+) -> Result<Design, SizingError> {
+    let problem = problem_rewound(req, c, fits, gear_type, scope, rewinding)?;
     let (_, _, continuous) = optimize::optimise(&problem);
     let candidates = snap::candidates(&problem, c, gear_type);
     if candidates.is_empty() {

@@ -12,8 +12,9 @@
 //!   slowest corner averages at that slew;
 //! - [`Cause::Installation`]: `installation.attachment_stiffness` at the stiffness the check
 //!   names ([`super::installation::stiffness_that_would_do`]), rounded up to 0.1 N/µm;
-//! - [`Cause::Bus`]: the other bus class of MIL-STD-704 (28 V ↔ 270 V), with its normal range
-//!   for the envelope;
+//! - [`Cause::Bus`]: on 28 V, the 270 V class of MIL-STD-704 with its normal range for the
+//!   envelope; on 270 V no change of the case (the remedy is a motor wound for the bus, after
+//!   the sizing's estimated windings, `catalog::winding`, did not reach the speed either);
 //! - [`Cause::CatalogueRange`]: no change of the case: the remedy is a catalogue item, which
 //!   the message names (kind and bound).
 
@@ -123,18 +124,15 @@ pub fn remedy(req: &Requirements, error: &SizingError) -> Vec<Change> {
                 format!("{:.1} N/um", (k * 1e-5).ceil() / 10.0),
             )]
         }
-        Cause::Bus => {
-            let (voltage, lo, hi) = if req.supply_voltage < 100.0 {
-                (270, 250, 280)
-            } else {
-                (28, 22, 29)
-            };
-            vec![
-                change("supply.voltage", format!("{voltage} V")),
-                change("envelope.voltage_min", format!("{lo} V")),
-                change("envelope.voltage_max", format!("{hi} V")),
-            ]
-        }
+        // a 28 V case moves to the 270 V class, whose motors run faster for the same current;
+        // on 270 V the other class (28 V) would only make it worse: the remedy is a motor
+        // wound for the bus, which the message names (as for a catalogue range)
+        Cause::Bus if req.supply_voltage < 100.0 => vec![
+            change("supply.voltage", "270 V".into()),
+            change("envelope.voltage_min", "250 V".into()),
+            change("envelope.voltage_max", "280 V".into()),
+        ],
+        Cause::Bus => Vec::new(),
         Cause::CatalogueRange => Vec::new(),
     }
 }
@@ -189,5 +187,50 @@ mod tests {
         let k: f64 = r[0].value.trim_end_matches(" N/um").parse().unwrap();
         req.attachment_stiffness = k * 1e6;
         assert!(super::super::installation::check(&req).is_ok(), "{r:?}");
+    }
+
+    #[test]
+    fn a_ring_bound_average_rate_and_the_bus_are_relaxed_by_what_they_state() {
+        let req = crate::requirements::rudder();
+        let kinematics = |detail: &str| SizingError::Infeasible {
+            cause: Cause::Kinematics,
+            constraint: "max_rate with the ring after the hinge-moment step".into(),
+            detail: detail.into(),
+        };
+        // the average the slowest corner measured, the lowest of the gear types
+        let measured = kinematics(
+            "[spur] ...: the slew that leaves it room, 30.00 deg/s: below the required average \
+             rate 32.00 deg/s: at that slew the slowest corner averages 28.46 deg/s, and every \
+             other figure holds; [helical] ...: the slew that leaves it room, 31.00 deg/s: \
+             below the required average rate 32.00 deg/s: at that slew the slowest corner \
+             averages 29.00 deg/s, and every other figure holds",
+        );
+        let r = remedy(&req, &measured);
+        assert_eq!((r.len(), r[0].key.as_str()), (1, "response.avg_rate"));
+        assert_eq!(r[0].value, "28.4 deg/s");
+        // not simulated: the slew less the servo's margins
+        let slew_only = kinematics(
+            "the slew that leaves it room, 30.00 deg/s: below the required average rate 32.00 \
+             deg/s (not simulated)",
+        );
+        let room = (1.0 + ema::model::tuning::AVG_RATE_MARGIN) * (1.0 + AVG_RATE_REMEDY_MARGIN);
+        let expected = format!("{:.1} deg/s", (30.0 / room * 10.0f64).floor() / 10.0);
+        assert_eq!(remedy(&req, &slew_only)[0].value, expected);
+        // a settling-bound ring is a settling remedy
+        let settling = kinematics(
+            "the slew that leaves it room, 35.00 deg/s: settling floor 0.950 s > required \
+             settling time 0.850 s (the slowest corner's settling at that slew)",
+        );
+        assert_eq!(remedy(&req, &settling)[0].key, "response.settling_time");
+        // the bus: 28 V moves to 270 V; 270 V has no case change
+        let bus = SizingError::Infeasible {
+            cause: Cause::Bus,
+            constraint: "peak motor speed".into(),
+            detail: String::new(),
+        };
+        assert!(remedy(&req, &bus).is_empty());
+        let mut tab = req.clone();
+        tab.supply_voltage = 28.0;
+        assert_eq!(remedy(&tab, &bus)[0].value, "270 V");
     }
 }
