@@ -57,11 +57,23 @@ DEFAULT_FMU3 = REPO / "target" / "fmu" / "EMA3.fmu"
 BUILD_COMMAND = "cargo build --release --workspace && target/release/ema-size export -o target/fmu/EMA.fmu"
 BUILD_COMMAND3 = ("cargo build --release --workspace && "
                   "target/release/ema-size export --fmi 3 -o target/fmu/EMA3.fmu")
-# The independent importers of ../shared/tools (README there): the reference importer and the
-# FMU Compliance Checker.
-TOOLS = REPO.parent / "shared" / "tools" / "bin"
-FMUSIM = TOOLS / "fmusim"
-FMUCHECK = TOOLS / "fmuCheck.linux64"
+# The independent importers: the reference importer fmusim (modelica/Reference-FMUs) and the FMU
+# Compliance Checker fmuCheck.linux64, in the folder $EMA_TOOLS (default ../shared/tools/bin, where
+# the project's workplace keeps them; a plain clone has no such folder).
+TOOLS = pathlib.Path(os.environ.get("EMA_TOOLS", str(REPO.parent / "shared" / "tools" / "bin")))
+
+
+def external_tool(name: str) -> pathlib.Path:
+    """The executable ``name`` of $EMA_TOOLS. Absent: the test is skipped with a one-line reason,
+    except under CI (``CI=true``), where it must run and fails instead."""
+    path = TOOLS / name
+    if path.is_file() and os.access(path, os.X_OK):
+        return path
+    reason = (f"{name} not found in {TOOLS} (set EMA_TOOLS to the folder holding fmusim and "
+              f"fmuCheck.linux64)")
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"CI=true: {reason}")
+    pytest.skip(reason)
 
 DEG = math.pi / 180.0
 CASE_THETA_REF = 0.5235987755982988  # 30 deg in rad

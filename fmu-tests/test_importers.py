@@ -17,7 +17,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import (CASE_DT, CASE_HINGE_MOMENT, CASE_STOP, CASE_THETA_REF, FMUCHECK, FMUSIM,
+from conftest import (CASE_DT, CASE_HINGE_MOMENT, CASE_STOP, CASE_THETA_REF, external_tool,
                       case_study_input)
 
 THETA_TOL = 1e-9  # rad, Co-Simulation: the same solver in the FMU
@@ -68,7 +68,7 @@ def input_csv(tmp_path):
 def fmusim(kind, tmp_path, *args, out="out.csv"):
     solver = ["--solver", "cvode"] if kind.interface == "me" else []
     result = subprocess.run(
-        [str(FMUSIM), "--interface-type", kind.interface, *solver, "--output-interval", repr(CASE_DT),
+        [str(external_tool("fmusim")), "--interface-type", kind.interface, *solver, "--output-interval", repr(CASE_DT),
          "--input-file", str(input_csv(tmp_path)), "--output-file", str(tmp_path / out),
          *args, str(kind.path)],
         capture_output=True, text=True, timeout=300)
@@ -126,14 +126,14 @@ def test_the_compliance_checker_reports_nothing(kind, tmp_path):
     if kind.fmi_version != "2.0":
         # the checker (FMI Library 2.0.3) reads FMI 1.0 and 2.0 only; prove it still cannot,
         # so this case is revisited when a checker that reads FMI 3.0 arrives
-        result = subprocess.run([str(FMUCHECK), "-k", kind.interface, str(kind.path)],
+        result = subprocess.run([str(external_tool("fmuCheck.linux64")), "-k", kind.interface, str(kind.path)],
                                 capture_output=True, text=True, timeout=300)
         assert "FMU version detection" in result.stdout + result.stderr
         return
     # Model Exchange: Euler steps of FMUCHECK_ME_STEP, 1500 output points as Co-Simulation
     step = FMUCHECK_ME_STEP if kind.interface == "me" else CASE_DT
     result = subprocess.run(
-        [str(FMUCHECK), "-k", kind.interface, "-s", repr(CASE_STOP), "-h", repr(step),
+        [str(external_tool("fmuCheck.linux64")), "-k", kind.interface, "-s", repr(CASE_STOP), "-h", repr(step),
          "-n", str(round(CASE_STOP / CASE_DT)),
          "-i", str(input_csv(tmp_path)), "-o", str(tmp_path / "check.csv"), str(kind.path)],
         capture_output=True, text=True, timeout=300)

@@ -24,7 +24,7 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model
 
-from conftest import (CASE_DT, CASE_HINGE_MOMENT, CASE_STOP, CASE_THETA_REF, FMUSIM,
+from conftest import (CASE_DT, CASE_HINGE_MOMENT, CASE_STOP, CASE_THETA_REF, external_tool,
                       _callbacks, case_study_input, piecewise_input)
 
 THETA_TOL = 1e-4  # rad
@@ -79,7 +79,7 @@ def test_fmusim_cvode_agrees_with_co_simulation(fmu_path, case_run, tmp_path):
     out = tmp_path / "me.csv"
     started = time.perf_counter()
     result = subprocess.run(
-        [str(FMUSIM), "--interface-type", "me", "--solver", "cvode", "--stop-time",
+        [str(external_tool("fmusim")), "--interface-type", "me", "--solver", "cvode", "--stop-time",
          repr(CASE_STOP), "--output-interval", repr(CASE_DT), "--input-file", str(inputs),
          "--output-file", str(out), str(fmu_path)], capture_output=True, text=True, timeout=300)
     seconds = time.perf_counter() - started

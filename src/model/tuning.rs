@@ -45,9 +45,16 @@
 //!   torque alone would give a faster command that reaches its rate while that ring still
 //!   adds to it (the sized rudder's NX630EAG: τ_f 15 ms, 44.5 °/s with an aiding load; the
 //!   ring rule gives 24 ms, 40.0 °/s); the rudder baseline (27 ms, bound 38.4 °/s) is not
-//!   changed by it; the shaped command's settling with that τ_f ([`settling_floor`], the
-//!   rule the sizing's pre-check uses too) must be within the required settling time, else
-//!   the design is refused with both numbers (the rudder baseline: 0.842 s against 0.85 s);
+//!   changed by it. τ_f grows at most to the longest filter that settles the shaped command
+//!   within the settling time less [`SETTLING_LAG_SHARE`] and keeps its 15–85 % average
+//!   ([`shaped_average_rate`]) [`AVG_RATE_MARGIN`] above the required average rate
+//!   ([`longest_filter`]); when the model rings over even with that filter, the design goes
+//!   ahead with it: the model takes the ring at its worst phase and damped by the attachment
+//!   alone, the verification measures it, and the sizing's slew correction lowers the slew
+//!   by what it finds. The shaped command's settling with the chosen τ_f ([`settling_floor`],
+//!   the rule the sizing's pre-check uses too) must be within the required settling time and
+//!   its average above the need, else the design is refused with the numbers (the rudder
+//!   baseline: 0.842 s against 0.85 s);
 //! - **speed-demand limit** (at θ = 0; the controller scales it with b(θ)/b(0)):
 //!   [`SPEED_LIMIT_MARGIN`] × the motor speed of the target rate (room for the position loop to
 //!   correct an error, within the rate requirement), capped at 95 % of the electrically
