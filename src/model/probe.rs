@@ -22,7 +22,7 @@ const TIMES: [f64; 6] = [0.005, 0.1, 0.5, 1.2, 1.202, 1.25];
 /// When the drive is switched off (s).
 const DRIVE_OFF: f64 = 1.2;
 
-/// The baseline design at the [`TIMES`] of the rudder case, without and with the no-back.
+/// The baseline design at the `TIMES` of the rudder case, without and with the no-back.
 pub fn points() -> Vec<EmaModel> {
     let mut out = Vec::new();
     for noback_enable in [false, true] {

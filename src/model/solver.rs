@@ -98,7 +98,7 @@ fn balance_error(p: &Point, q: &Point) -> f64 {
     residual.abs() / (ds.abs() + dd.abs() + dw.abs() + 1e-9)
 }
 
-/// Default of the largest energy-balance error of a step ([`balance_error`]) accepted without
+/// Default of the largest energy-balance error of a step (`balance_error`) accepted without
 /// refinement (the parameter `solver_tolerance`).
 pub const BALANCE_TOLERANCE: f64 = 1e-4;
 

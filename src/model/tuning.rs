@@ -41,7 +41,7 @@
 //!   0.8 of it the baseline's large step peaked at 45 °/s against 40). τ_f is lengthened
 //!   (never shortened) until the shaped slew on the design model plus the envelope of the
 //!   surface mode's ring after the design hinge-moment step stays within
-//!   `max_rate − RING_ALLOWANCE·(max_rate − Ω_max)` ([`DesignSlew`]): a bigger motor's spare
+//!   `max_rate − RING_ALLOWANCE·(max_rate − Ω_max)` (`DesignSlew`): a bigger motor's spare
 //!   torque alone would give a faster command that reaches its rate while that ring still
 //!   adds to it (the sized rudder's NX630EAG: τ_f 15 ms, 44.5 °/s with an aiding load; the
 //!   ring rule gives 24 ms, 40.0 °/s); the rudder baseline (27 ms, bound 38.4 °/s) is not
@@ -217,7 +217,7 @@ pub fn longest_filter(step: f64, rate: f64, settling_time: f64, need: f64, tau0:
 }
 
 /// The settling floor of the command shaping (s): the time the shaped command
-/// ([`shaped_crossings`]: rate limiter at `rate`, two filter stages `filter_time`) takes to reach
+/// (`shaped_crossings`: rate limiter at `rate`, two filter stages `filter_time`) takes to reach
 /// the 2 % band of a `step` (rad) from rest. The loops follow the shaped command with its
 /// speed feed-forward, so the surface settles with it (the rudder baseline: floor 0.842 s,
 /// settling 0.820 s at the design point: the band is about the final value, which a load

@@ -150,7 +150,7 @@ impl FmiVersion {
     }
 }
 
-/// [`model_description`] in the standard of `version`, its comments those of `provenance`
+/// [`model_description`](fn@model_description) in the standard of `version`, its comments those of `provenance`
 /// when the design is a sized one (`None`: the template's, which describe the baseline).
 pub fn model_description_as(
     params: &Parameters,

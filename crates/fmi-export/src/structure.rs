@@ -351,7 +351,7 @@ fn with_state_changed<M: ModelExchange>(model: &M, k: usize) -> Vec<M> {
         .collect()
 }
 
-/// [`derive`] for a model that also provides Model Exchange: with `<Derivatives>`, the
+/// [`derive`](fn@derive) for a model that also provides Model Exchange: with `<Derivatives>`, the
 /// outputs' dependencies on the states and the states and derivatives among the initial
 /// unknowns.
 pub fn derive_model_exchange<M: ModelExchange>() -> Result<ModelStructure, String> {

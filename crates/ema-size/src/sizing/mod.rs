@@ -2,11 +2,11 @@
 //!
 //! 1. [`geometry`] — installation: hinge moment and range → rod force, stroke, rod speed;
 //!    [`installation`] — what the attachment allows (exit 3, installation, before sizing);
-//!    the settling floor of [`reference`] (exit 3, kinematics);
+//!    the settling floor of [`reference`](mod@reference) (exit 3, kinematics);
 //! 2. [`screw`] — ball screw (D, l);
 //! 3. [`gear`] — gear train (module, ratio) of the requested type;
 //! 4. [`brake`] — holding torque through the back-drive efficiencies;
-//! 5. [`motor`] — BLDC motor (T_CS, i_CS), sized on the [`reference`] motion by [`assess`];
+//! 5. [`motor`] — BLDC motor (T_CS, i_CS), sized on the [`reference`](mod@reference) motion by [`assess`];
 //!
 //! then [`optimize`] (continuous optimum over the fits), [`snap`] (best real combination near
 //! it), [`stamp`] (the FMU parameters, gains designed for the actuator) and [`verify`]
@@ -109,7 +109,7 @@ impl SizingError {
 /// Real combinations tried in order of objective until one passes verification.
 pub const VERIFY_ATTEMPTS: usize = 5;
 /// How many times a candidate whose large steps miss only the maximum rate is redesigned for a
-/// lower slew ([`slew_corrected`]).
+/// lower slew (`slew_corrected`).
 pub const SLEW_CORRECTIONS: usize = 3;
 /// Room below max_rate the corrected slew keeps beyond the measured excess, as a fraction of
 /// max_rate (the excess is not exactly linear in the slew). Engineering assumption.
@@ -238,7 +238,7 @@ pub fn problem_rewound<'a>(
 /// Sizes the actuator for one gear type: continuous optimum, snap, stamp, verification, all
 /// in `scope`; the next real combination is verified when one fails (up to
 /// [`VERIFY_ATTEMPTS`]). On the catalogue's windings first; when no combination of them
-/// reaches the motor speed the bus allows ([`speed_bound`]), again with an estimated winding
+/// reaches the motor speed the bus allows (`speed_bound`), again with an estimated winding
 /// for the bus of every frame rated above it ([`Rewinding::EveryFrameAbove`]), whose outcome
 /// (a design or its own cause) is then the answer.
 pub fn size_gear_type(

@@ -9,7 +9,7 @@
 //! voltages `V`, amplitudes need `deg`, `°` or `rad`, fractions are plain numbers or `%`. With `samples`, the `N` of each range is not used: the
 //! points are drawn uniformly in the box the ranges span.
 //!
-//! [`write`] produces `sweep.csv` (one row per run: the condition columns, then every figure
+//! [`write`](fn@write) produces `sweep.csv` (one row per run: the condition columns, then every figure
 //! of the summary, then `error`), `failures.md` (the conditions in which a requirement fails,
 //! which one and by how much) and one figure per summary quantity, plotted against each swept
 //! variable (with its limit dashed, when it has one).
