@@ -614,3 +614,37 @@ fn the_slew_leaves_room_for_a_slowly_decaying_ring_under_full_load() {
         );
     }
 }
+
+/// Issue 15: when the slew the ring leaves room for settles too late, the exit is kinematics
+/// with the measured settling, and that cause is true: generated case 26 of seed 15 (2950 N.m,
+/// 27 kg.m2, max_rate 34 deg/s, 0.878 s) rings to 36.4 deg/s with an aiding load at -55 degC;
+/// the slew that keeps max_rate settles in about 0.93 s; with the settling time the remedy
+/// names, the case sizes and passes.
+#[test]
+fn a_slew_the_ring_bounds_is_a_true_kinematics_cause() {
+    let (c, f) = catalogs();
+    let mut req = ema_size::requirements::generate::case(15, 26).requirements;
+    req.gear_types = vec![GearType::Spur];
+    let e = sizing::size_in(&req, c, f, Scope::Envelope).expect_err("ring-bound");
+    let SizingError::Infeasible {
+        cause, constraint, ..
+    } = &e
+    else {
+        panic!("{e:?}")
+    };
+    assert_eq!(*cause, sizing::Cause::Kinematics, "{e}");
+    assert!(constraint.contains("ring"), "{e}");
+    let relax = sizing::remedy::remedy(&req, &e);
+    eprintln!("{e}\nremedy {relax:?}");
+    let settling = relax
+        .iter()
+        .find(|c| c.key == "response.settling_time")
+        .expect("a settling remedy");
+    let ms: f64 = settling.value.trim_end_matches(" ms").parse().unwrap();
+    assert!(ms * 1e-3 > req.settling_time, "{relax:?}");
+    req.stop_time += ms * 1e-3 - req.settling_time;
+    req.settling_time = ms * 1e-3;
+    let o = sizing::size_in(&req, c, f, Scope::Envelope).expect("the relaxed case sizes");
+    let v = &o.chosen().verification;
+    assert!(v.pass, "{:?}", v.failed_checks());
+}

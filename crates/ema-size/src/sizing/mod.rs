@@ -407,8 +407,16 @@ fn slew_corrected(
             if goal.avg_rate >= req.avg_rate {
                 return Ok(Slewed::Passed(Box::new(params), steps));
             }
-            // every figure but the case's average rate holds at the slew the ring leaves
+            // every figure but the case's average rate holds at the slew the ring leaves; when
+            // its average meets the case's too, it is a design of the case, judged by it
             let average = -worst(|r| -r.avg_rate_deg_s);
+            if average >= deg(req.avg_rate) {
+                let steps = verify::large_steps(req, cand, &params, scope)?;
+                if steps.iter().all(|(r, _)| r.pass) {
+                    return Ok(Slewed::Passed(Box::new(params), steps));
+                }
+                return Ok(Slewed::Failed);
+            }
             return Ok(Slewed::RingBound(ring_bound(
                 req,
                 params.ctrl_rate_limit,
