@@ -109,7 +109,9 @@ def run_with_a_kill(client, study, target, args, tmp_path):
     assert max(starts.values()) >= 2, f"the killed shard was not run again: {starts}"
     # the killed worker's simulation died with it (no orphan left running)
     assert killer.orphans and not killer.survivors
-    client.wait_for_workers(2, timeout=30)
+    # the nanny restarts the killed worker: a hang guard, not a speed check (a restart that
+    # imports distributed and numpy took over 30 s once on the 2-core machine under load)
+    client.wait_for_workers(2, timeout=180)
     return run
 
 
