@@ -40,8 +40,11 @@ def fmu(exe, tmp_path_factory) -> pathlib.Path:
     return path
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def client():
+    # a cluster of its own for each test: whether Dask's nanny brings the killed worker back
+    # is Dask's business, not the driver's (it did not, within 180 s, in one run of three on
+    # the 2-core machine), and the next test must not depend on it
     cluster = driver.local_cluster(2)
     c = Client(cluster)
     yield c
@@ -109,9 +112,6 @@ def run_with_a_kill(client, study, target, args, tmp_path):
     assert max(starts.values()) >= 2, f"the killed shard was not run again: {starts}"
     # the killed worker's simulation died with it (no orphan left running)
     assert killer.orphans and not killer.survivors
-    # the nanny restarts the killed worker: a hang guard, not a speed check (a restart that
-    # imports distributed and numpy took over 30 s once on the 2-core machine under load)
-    client.wait_for_workers(2, timeout=180)
     return run
 
 
