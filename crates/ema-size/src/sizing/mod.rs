@@ -10,8 +10,12 @@
 //!
 //! then [`optimize`] (continuous optimum over the fits), [`snap`] (best real combination near
 //! it), [`stamp`] (the FMU parameters, gains designed for the actuator) and [`verify`]
-//! (simulation of the bond-graph model against every requirement and rating). Data flow one
-//! way: requirements + catalogues in, [`outcome::SizingOutcome`] out.
+//! (simulation of the bond-graph model against every requirement and rating; a candidate whose
+//! large steps miss only the maximum rate is stamped again for the slew the measured ring
+//! leaves, `slew_corrected`, or exits kinematics when that slew settles too late). When no
+//! catalogued winding reaches the motor speed the bus allows, the stages run again on windings
+//! estimated for the bus ([`crate::catalog::winding::Rewinding`]). Data flow one way:
+//! requirements + catalogues in, [`outcome::SizingOutcome`] out.
 
 pub mod assess;
 pub mod brake;
