@@ -186,8 +186,14 @@ fn shaped_crossings<const N: usize>(
 /// `rate` with filter time `filter_time`: the average the response follows with its speed
 /// feed-forward (less its tracking under load: [`AVG_RATE_MARGIN`]).
 pub fn shaped_average_rate(step: f64, rate: f64, filter_time: f64) -> f64 {
-    let [t15, t85] = shaped_crossings(step, rate, filter_time, [0.15, 0.85]);
-    0.70 * step.abs() / (t85 - t15)
+    shaped_figures(step, rate, filter_time).1
+}
+
+/// The shaped command's settling ([`settling_floor`], s) and 15–85 % average rate
+/// ([`shaped_average_rate`], rad/s) from one run of it.
+fn shaped_figures(step: f64, rate: f64, filter_time: f64) -> (f64, f64) {
+    let [t15, t85, t98] = shaped_crossings(step, rate, filter_time, [0.15, 0.85, 0.98]);
+    (t98, 0.70 * step.abs() / (t85 - t15))
 }
 
 /// The longest command filter time (s) from `tau0` on whose shaped `step` at `rate` both
@@ -196,8 +202,8 @@ pub fn shaped_average_rate(step: f64, rate: f64, filter_time: f64) -> f64 {
 /// `tau0` itself when it already misses either.
 pub fn longest_filter(step: f64, rate: f64, settling_time: f64, need: f64, tau0: f64) -> f64 {
     let ok = |tau: f64| {
-        let [t15, t85, t98] = shaped_crossings(step, rate, tau, [0.15, 0.85, 0.98]);
-        t98 <= settling_time && 0.70 * step.abs() / (t85 - t15) >= need
+        let (settling, average) = shaped_figures(step, rate, tau);
+        settling <= settling_time && average >= need
     };
     if !ok(tau0) {
         return tau0;
@@ -826,12 +832,13 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
         Ok(tau) => (tau, false),
         Err(tau) => (tau, true),
     };
+    let (floor, average) = shaped_figures(t.step, rate, filter_time);
     let shaped = Shaping {
         rate,
         filter_time,
         rings_over,
-        floor: settling_floor(t.step, rate, filter_time),
-        average: shaped_average_rate(t.step, rate, filter_time),
+        floor,
+        average,
     };
     // the shaping the motor and the ring allow must settle the step in time and keep the
     // average rate
@@ -855,41 +862,41 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
     })
 }
 
-/// Why the command shaping does not fit (the target rate's shaping `fastest`, the average
+/// Why the command shaping does not fit (the target rate's shaping `shaped`, the average
 /// rate's need `need` in rad/s, the motor's spare torque at the motor in N·m): its settling
 /// floor against the required settling time first (both numbers), then the ring and the
 /// average rate.
-fn unshapeable(t: &Targets, fastest: &Shaping, need: f64, spare_torque: f64) -> String {
+fn unshapeable(t: &Targets, shaped: &Shaping, need: f64, spare_torque: f64) -> String {
     let deg = f64::to_degrees;
     let mut why = format!(
         "settling floor {:.3} s {} required settling time {:.3} s: the {:.2} deg step at {:.2} \
          deg/s with the command filter {:.1} ms (the shortest the motor's spare torque, \
          {spare_torque:.2} N.m at the motor, and the ring of the surface mode after the \
          hinge-moment step allow) settles its shaped command in {:.3} s",
-        fastest.floor,
-        if fastest.floor > t.settling_time {
+        shaped.floor,
+        if shaped.floor > t.settling_time {
             ">"
         } else {
             "<="
         },
         t.settling_time,
         deg(t.step),
-        deg(fastest.rate),
-        fastest.filter_time * 1e3,
-        fastest.floor,
+        deg(shaped.rate),
+        shaped.filter_time * 1e3,
+        shaped.floor,
     );
-    if fastest.rings_over {
+    if shaped.rings_over {
         why += &format!(
             "; even that filter's slew plus the ring exceeds {:.2} deg/s (max_rate {:.2} deg/s \
              less the ring rule's allowance)",
-            deg(t.max_rate - RING_ALLOWANCE * (t.max_rate - fastest.rate)),
+            deg(t.max_rate - RING_ALLOWANCE * (t.max_rate - shaped.rate)),
             deg(t.max_rate)
         );
     }
-    if fastest.average < need {
+    if shaped.average < need {
         why += &format!(
             "; its 15-85 % average rate {:.2} deg/s is below the {:.2} deg/s the avg_rate needs",
-            deg(fastest.average),
+            deg(shaped.average),
             deg(need)
         );
     }

@@ -388,17 +388,10 @@ fn slew_corrected(
     // leaves when that is below it (to measure what such a slew gives: the remedy's number)
     let mut goal = req.clone();
     let mut excess: Option<(f64, String)> = None;
-    let below_average = |goal: &Requirements| {
-        format!(
-            "below the required average rate {:.2} deg/s{}",
-            deg(req.avg_rate),
-            if goal.avg_rate < req.avg_rate {
-                ""
-            } else {
-                " (not simulated)"
-            }
-        )
-    };
+    let below_average = format!(
+        "below the required average rate {:.2} deg/s",
+        deg(req.avg_rate)
+    );
     for correction in 0..=SLEW_CORRECTIONS {
         let steps = verify::large_steps(&goal, cand, &params, scope)?;
         let worst = |f: fn(&outcome::ConditionResult) -> f64| {
@@ -454,7 +447,7 @@ fn slew_corrected(
                     req.settling_time
                 )
             } else {
-                below_average(&goal)
+                below_average.clone()
             };
             return Ok(Slewed::RingBound(ring_bound(
                 req,
@@ -469,7 +462,7 @@ fn slew_corrected(
                     req,
                     params.ctrl_rate_limit,
                     (*peak, at),
-                    below_average(&goal),
+                    below_average.clone(),
                 )),
                 _ => Slewed::Failed,
             });
@@ -485,9 +478,7 @@ fn slew_corrected(
             return Ok(Slewed::Failed);
         }
         // a slew below the average rate's need: aim at the average it can give
-        let room =
-            (1.0 + ema::model::tuning::AVG_RATE_MARGIN) * (1.0 + remedy::AVG_RATE_REMEDY_MARGIN);
-        goal.avg_rate = goal.avg_rate.min(slew / room);
+        goal.avg_rate = goal.avg_rate.min(slew / remedy::slew_per_average());
         params = match stamp::parameters_slewing(&goal, cand, slew) {
             Ok(p) => p,
             Err(SizingError::Infeasible { detail, .. }) => {

@@ -59,6 +59,23 @@ pub struct Problem<'a> {
     pub motors: Vec<crate::catalog::Motor>,
 }
 
+impl Problem<'_> {
+    /// The assessment of one combination of components in this problem (its case, geometry,
+    /// reference motion and operating points).
+    pub fn assess(&self, screw: &Screw, gear: &Gear, brake: &Brake, motor: &Motor) -> Assessment {
+        assess(
+            self.req,
+            &self.geometry,
+            &self.reference,
+            screw,
+            gear,
+            brake,
+            motor,
+            &self.operating,
+        )
+    }
+}
+
 /// K_T/√T_CS of a motor, the winding figure bounded by [`Problem::winding`].
 pub fn winding_figure(stall_torque: f64, stall_current: f64) -> f64 {
     (stall_torque / stall_current) / stall_torque.sqrt()
@@ -76,16 +93,7 @@ pub fn components(p: &Problem, x: &[f64]) -> (Screw, Gear, Brake, Motor) {
 /// Assessment at design vector `x`.
 pub fn evaluate(p: &Problem, x: &[f64]) -> Assessment {
     let (screw, gear, brake, motor) = components(p, x);
-    assess(
-        p.req,
-        &p.geometry,
-        &p.reference,
-        &screw,
-        &gear,
-        &brake,
-        &motor,
-        &p.operating,
-    )
+    p.assess(&screw, &gear, &brake, &motor)
 }
 
 /// Minimises the objective. The best point found is returned even when it is infeasible

@@ -30,6 +30,12 @@ pub const SETTLING_MARGIN: f64 = 0.02;
 /// assumption.
 pub const AVG_RATE_REMEDY_MARGIN: f64 = 0.05;
 
+/// The ratio of a slew to the average rate it is taken to keep: the servo's
+/// [`ema::model::tuning::AVG_RATE_MARGIN`] and [`AVG_RATE_REMEDY_MARGIN`].
+pub fn slew_per_average() -> f64 {
+    (1.0 + ema::model::tuning::AVG_RATE_MARGIN) * (1.0 + AVG_RATE_REMEDY_MARGIN)
+}
+
 /// One change of the case file: `section.key` and its new value as a case file writes it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Change {
@@ -59,7 +65,7 @@ fn stated_floors(detail: &str) -> impl Iterator<Item = f64> + '_ {
 /// measured at that slew when it was simulated ("the slowest corner averages {x} deg/s"),
 /// else the slew itself ("the slew that leaves it room, {x} deg/s") less the servo's margins.
 fn ring_bound_averages(detail: &str) -> impl Iterator<Item = f64> + '_ {
-    let room = (1.0 + ema::model::tuning::AVG_RATE_MARGIN) * (1.0 + AVG_RATE_REMEDY_MARGIN);
+    let room = slew_per_average();
     let number = |s: &str, after: &str| -> Option<f64> {
         s.split(after)
             .nth(1)?
@@ -211,9 +217,9 @@ mod tests {
         // not simulated: the slew less the servo's margins
         let slew_only = kinematics(
             "the slew that leaves it room, 30.00 deg/s: below the required average rate 32.00 \
-             deg/s (not simulated)",
+             deg/s",
         );
-        let room = (1.0 + ema::model::tuning::AVG_RATE_MARGIN) * (1.0 + AVG_RATE_REMEDY_MARGIN);
+        let room = slew_per_average();
         let expected = format!("{:.1} deg/s", (30.0 / room * 10.0f64).floor() / 10.0);
         assert_eq!(remedy(&req, &slew_only)[0].value, expected);
         // a settling-bound ring is a settling remedy

@@ -11,7 +11,7 @@
 //! winding may exist in no catalogue, so the best real actuator can sit far from it (the snap
 //! penalty reports the distance).
 
-use super::assess::{Assessment, STEP_LOAD_AMPLIFICATION, assess};
+use super::assess::{Assessment, STEP_LOAD_AMPLIFICATION};
 use super::brake::{self, Brake};
 use super::gear::Gear;
 use super::motor::Motor;
@@ -46,16 +46,7 @@ impl Candidate {
         motor: Motor,
     ) -> Candidate {
         Candidate {
-            assessment: assess(
-                p.req,
-                &p.geometry,
-                &p.reference,
-                &screw,
-                &gear,
-                &brake,
-                &motor,
-                &p.operating,
-            ),
+            assessment: p.assess(&screw, &gear, &brake, &motor),
             screw,
             gear,
             brake,
@@ -202,16 +193,7 @@ fn search(
                         continue;
                     }
                 }
-                let a = assess(
-                    p.req,
-                    &p.geometry,
-                    &p.reference,
-                    screw,
-                    gear,
-                    &brakes[bi],
-                    motor,
-                    &p.operating,
-                );
+                let a = p.assess(screw, gear, &brakes[bi], motor);
                 if feasible(&a) {
                     found.push((a.objective, a.peak_current, si, gi, bi, mi));
                     if bounded {
