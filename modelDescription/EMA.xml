@@ -472,6 +472,10 @@
     <ScalarVariable name="ctrl_antiwindup_gain" valueReference="1059" causality="parameter" variability="fixed" description="Back-calculation gain of the current-loop anti-windup">
       <Real unit="1/s" min="0" max="10000000.0" start="6283.185307179586"/>
     </ScalarVariable>
+    <!-- The case's [control] feedback; the case study's actuator senses its rod (an LVDT in the actuator) -->
+    <ScalarVariable name="ctrl_surface_feedback" valueReference="1084" causality="parameter" variability="fixed" description="Where the position sensor is: false, on the rod (rod extension); true, on the surface's hinge line (the deflection, converted to the rod extension L(theta) - L0 it implies): the loop then holds the surface itself, through the attachment's compliance">
+      <Boolean start="false"/>
+    </ScalarVariable>
     <!-- Numerical choice: 5 steps per ms; h*omega = 2.63 on the stiffest mode (nut on screw and attachment, about 1.3e4 rad/s), inside RK4's stability limit 2.83; where that mode rings, the solver's energy-balance refinement integrates it with h/8 to h/512 -->
     <ScalarVariable name="solver_step" valueReference="1061" causality="parameter" variability="fixed" description="Maximum internal integration step (fixed-step RK4, aligned to communication points)">
       <Real unit="s" min="1e-07" max="0.01" start="2e-4"/>

@@ -402,27 +402,92 @@ fn the_motor_torque_holds_its_rating_in_reversals() {
     assert!(worst >= tuning::TORQUE_LIMIT_FRACTION - 0.01, "{worst}");
 }
 
+/// The rudder's requirements (ema-brief §6) as the servo design's targets: the 38 °/s slew
+/// of the baseline under the 40 °/s limit.
+fn rudder_targets() -> Targets {
+    Targets {
+        surface_rate: 38f64.to_radians(),
+        max_rate: 40f64.to_radians(),
+        avg_rate: 32f64.to_radians(),
+        deflection_range: (0.0, TARGET),
+        hinge_moment: LOAD,
+        supply_voltage: 270.0,
+        step: TARGET,
+        settling_time: 0.85,
+    }
+}
+
 #[test]
 fn the_baseline_gains_are_the_tuning_rules_applied_to_the_baseline() {
     let p = Parameters::default();
     let mut designed = p.clone();
-    tuning::design(
-        &p,
-        &Targets {
-            surface_rate: 38f64.to_radians(),
-            max_rate: 40f64.to_radians(),
-            avg_rate: 32f64.to_radians(),
-            deflection_range: (0.0, TARGET),
-            hinge_moment: LOAD,
-            supply_voltage: 270.0,
-            step: TARGET,
-            settling_time: 0.85,
-        },
-    )
-    .unwrap()
-    .apply(&mut designed);
+    tuning::design(&p, &rudder_targets())
+        .unwrap()
+        .apply(&mut designed);
     assert_eq!(
         designed, p,
         "modelDescription/EMA.xml gains differ from tuning::design"
     );
+}
+
+/// The position sensor's place (`ctrl_surface_feedback`): on a soft attachment (60 N/µm, an
+/// assumption for the test) under the full opposing hinge moment, the rod sensor holds the rod
+/// at its command and leaves the surface short by the attachment's static deflection
+/// M/(k·b²); the hinge-line sensor holds the surface itself. Each is designed by
+/// `tuning::design` for its own sensor (the surface sensor puts the whole surface mode into
+/// the loop: its gain margin lowers the position gain).
+#[test]
+fn the_hinge_line_sensor_holds_the_surface_where_the_rod_sensor_leaves_the_attachment_deflection() {
+    let targets = rudder_targets();
+    let corner = Corner {
+        celsius: 20.0,
+        volts: 270.0,
+        load: 1.0,
+    };
+    let run = |surface: bool| {
+        let mut p = Parameters {
+            attachment_stiffness: 60e6,
+            ctrl_surface_feedback: surface,
+            ..Parameters::default()
+        };
+        tuning::design(&p.clone(), &targets).unwrap().apply(&mut p);
+        let run = simulate(&p, |_| inputs(TARGET, &corner), 1.5, 1e-3);
+        assert!(run.error.is_none(), "{:?}", run.error);
+        let last = run.out.last().unwrap();
+        (p, last.theta - TARGET, figures(&run, 0, 0.0, TARGET))
+    };
+    let (rod_p, rod_error, rod_f) = run(false);
+    let (surface_p, surface_error, surface_f) = run(true);
+    let rlc = ema::model::elements::rlc::Rlc::new(
+        rod_p.rlc_horn_radius,
+        rod_p.rlc_anchor_distance,
+        rod_p.rlc_length_at_zero,
+    )
+    .unwrap();
+    let arm = rlc.length_and_arm(TARGET).1;
+    let deflection = LOAD / (rod_p.attachment_stiffness * arm * arm);
+    eprintln!(
+        "static deflection {:.4} deg; final error: rod sensor {:.4} deg, surface sensor {:.5} \
+         deg; position gain {:.0} / {:.0}; settling {:.3} / {:.3} s",
+        deflection.to_degrees(),
+        rod_error.to_degrees(),
+        surface_error.to_degrees(),
+        rod_p.ctrl_position_gain,
+        surface_p.ctrl_position_gain,
+        rod_f.settling_time,
+        surface_f.settling_time
+    );
+    // the rod sensor: short by the deflection (the opposing moment pushes the surface back)
+    assert!(
+        (rod_error + deflection).abs() < 0.1 * deflection,
+        "{rod_error} vs -{deflection}"
+    );
+    // the surface sensor: held within a twentieth of it, and the step still settles
+    assert!(surface_error.abs() < 0.05 * deflection, "{surface_error}");
+    assert!(
+        surface_f.settling_time < targets.settling_time,
+        "{surface_f:?}"
+    );
+    // its design differs: the whole mode in the loop asks a lower position gain
+    assert!(surface_p.ctrl_position_gain < rod_p.ctrl_position_gain);
 }

@@ -132,6 +132,9 @@ pub struct Actuator {
     pub attachment_stiffness: f64,
     pub attachment_damping: f64,
     pub controller: Controller,
+    /// The position sensor is on the surface's hinge line (`ctrl_surface_feedback`): the
+    /// controller reads L(θ) − L0, not the rod.
+    pub surface_feedback: bool,
     pub grease: Grease,
     pub friction_ref_temperature: f64,
     /// Internal step h (s) the dead-band of the open bridge's diodes is set from.
@@ -291,6 +294,7 @@ impl Actuator {
             surface_damping: p.surface_damping,
             attachment_stiffness: p.attachment_stiffness,
             attachment_damping: p.attachment_damping,
+            surface_feedback: p.ctrl_surface_feedback,
             controller: Controller {
                 rate_limit: p.ctrl_rate_limit,
                 command_bandwidth: p.ctrl_command_bandwidth,
@@ -402,7 +406,9 @@ impl Actuator {
         // θ̂ = θ_s + (x_n − L(θ_s) + L0)/b(θ_s), so b(θ̂) = b(θ_s) to first order in the
         // attachment deflection, below 1e-6 relative)
         let switching = d.bridge == Bridge::Switching;
-        let (states, measured) = controller_io(x, d, arm * self.inv_arm_at_zero, arm, switching);
+        let position = self.sensed_position(x_n, length);
+        let (states, measured) =
+            controller_io(x, d, position, arm * self.inv_arm_at_zero, arm, switching);
         let cmd = self.controller.command(&states, &measured);
         let series_resistance = d.winding_resistance + self.pde.conduction_resistance;
         let kt = d.torque_constant;
@@ -550,10 +556,24 @@ impl Actuator {
     /// torque demand or bridge voltage): the response is not small-signal there. False with
     /// the drive off.
     pub fn controller_saturated(&self, x: &State, d: &Drive) -> bool {
-        let arm = self.rlc.length_and_arm(x[ix::SURFACE_ANGLE]).1;
+        let (length, arm) = self.rlc.length_and_arm(x[ix::SURFACE_ANGLE]);
         let switching = d.bridge == Bridge::Switching;
-        let (states, measured) = controller_io(x, d, arm * self.inv_arm_at_zero, arm, switching);
+        let position = self.sensed_position(x[ix::ROD_POSITION], length);
+        let (states, measured) =
+            controller_io(x, d, position, arm * self.inv_arm_at_zero, arm, switching);
         switching && self.controller.saturated(&states, &measured)
+    }
+
+    /// What the position sensor reads as a rod extension (m), with the rod at `rod` (m) and
+    /// the actuator length of the surface angle `length` (m): the rod, or L(θ) − L0 when the
+    /// sensor is on the hinge line.
+    #[inline(always)]
+    fn sensed_position(&self, rod: f64, length: f64) -> f64 {
+        if self.surface_feedback {
+            length - self.rlc.length_at_zero
+        } else {
+            rod
+        }
     }
 
     /// Energy stored in all I- and C-elements at state `x` (J).
@@ -584,12 +604,14 @@ impl Actuator {
     }
 }
 
-/// The controller's states and measurements at state `x` under drive `d`, the arm `arm`
-/// (and `arm_ratio` = b(θ)/b(0)) at the surface angle.
+/// The controller's states and measurements at state `x` under drive `d`, the position
+/// sensor's reading `position` (m), the arm `arm` (and `arm_ratio` = b(θ)/b(0)) at the surface
+/// angle.
 #[inline(always)]
 fn controller_io(
     x: &State,
     d: &Drive,
+    position: f64,
     arm_ratio: f64,
     arm: f64,
     enabled: bool,
@@ -605,7 +627,7 @@ fn controller_io(
         },
         Measured {
             rod_demand: d.rod_demand,
-            rod_position: x[ROD_POSITION],
+            position,
             arm,
             arm_ratio,
             motor_speed: x[MOTOR_SPEED],

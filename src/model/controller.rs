@@ -87,8 +87,10 @@ pub struct States {
 pub struct Measured {
     /// Rod position demand L(θ_ref) − L0 (m).
     pub rod_demand: f64,
-    /// Rod position (position sensor, m).
-    pub rod_position: f64,
+    /// The position sensor's reading as a rod extension (m): the rod's own, or, with the
+    /// sensor on the surface's hinge line (`ctrl_surface_feedback`), L(θ) − L0 of the
+    /// surface angle.
+    pub position: f64,
     /// Arm b(θ̂) at the surface angle inferred from the rod (m).
     pub arm: f64,
     /// b(θ̂)/b(0).
@@ -148,9 +150,9 @@ impl Controller {
                 duty: 0.0,
                 rates: States {
                     current_integrator: -self.antiwindup_gain * s.current_integrator,
-                    limited_demand: k_r * (m.rod_position - s.limited_demand),
-                    filtered_demand: k_r * (m.rod_position - s.filtered_demand),
-                    shaped_demand: k_r * (m.rod_position - s.shaped_demand),
+                    limited_demand: k_r * (m.position - s.limited_demand),
+                    filtered_demand: k_r * (m.position - s.filtered_demand),
+                    shaped_demand: k_r * (m.position - s.shaped_demand),
                     speed_integrator: -self.speed_antiwindup_gain * s.speed_integrator,
                 },
             };
@@ -163,7 +165,7 @@ impl Controller {
         // position loop with speed feed-forward
         let speed_max = self.speed_limit * m.arm_ratio;
         let speed_unlimited = self.feedforward_ratio * shaped_rate
-            + self.position_gain * (s.shaped_demand - m.rod_position);
+            + self.position_gain * (s.shaped_demand - m.position);
         let speed_demand = saturate(speed_unlimited, speed_max);
         // speed PI with back-calculation
         let speed_error = speed_demand - m.motor_speed;
@@ -202,7 +204,7 @@ impl Controller {
         let command_rate = self.command_bandwidth * (m.rod_demand - s.limited_demand);
         let shaped_rate = (s.filtered_demand - s.shaped_demand) * self.inv_command_filter_time;
         let speed = self.feedforward_ratio * shaped_rate
-            + self.position_gain * (s.shaped_demand - m.rod_position);
+            + self.position_gain * (s.shaped_demand - m.position);
         let speed_max = self.speed_limit * m.arm_ratio;
         let torque =
             self.speed_gain * (saturate(speed, speed_max) - m.motor_speed) + s.speed_integrator;
@@ -242,7 +244,7 @@ mod tests {
     fn measured(kt: f64) -> Measured {
         Measured {
             rod_demand: 0.0,
-            rod_position: 0.0,
+            position: 0.0,
             arm: 0.15,
             arm_ratio: 1.0,
             motor_speed: 0.0,
@@ -344,7 +346,7 @@ mod tests {
         };
         let m = Measured {
             rod_demand: 0.1,
-            rod_position: 0.01,
+            position: 0.01,
             enabled: false,
             ..measured(0.8)
         };

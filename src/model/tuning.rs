@@ -23,13 +23,20 @@
 //!   periods of the mode: the slew rate and the static position do not depend on load or
 //!   temperature); back-calculation gain ω_v. Phase margin ≥ [`SPEED_PHASE_MARGIN`] (60°;
 //!   rudder baseline 66.8° at 224 rad/s, no phase crossover);
-//! - **position loop**: proportional on the rod position plus the speed feed-forward of the
+//! - **position loop**: proportional on the sensed position plus the speed feed-forward of the
 //!   shaped command; crossover ω_p = K_p/N the largest for which the phase margin of
-//!   `L_p(s) = (K_p/N)·T_v(s)/s` (T_v the closed speed loop on the two-mass plant) is at least
-//!   [`POSITION_PHASE_MARGIN`] (70°: no resonance peak, damping ≥ 0.7), and at most
-//!   [`POSITION_MODE_FRACTION`] = 1/8 of ω_s (the rod sees the surface mode; the loop's gain
-//!   there: −25 dB); rudder baseline: the mode bound holds, ω_p = 36.3 rad/s, phase margin
-//!   88.8°, gain margin 41.5 dB;
+//!   `L_p(s) = (K_p/N)·T_v(s)·S(s)/s` (T_v the closed speed loop on the two-mass plant, S what
+//!   the sensor sees per motor speed: the rod sensor the drive side plus the nut flank's share
+//!   of the mode's deflection, the hinge-line sensor of `ctrl_surface_feedback` the surface) is
+//!   at least [`POSITION_PHASE_MARGIN`] (70°: no resonance peak, damping ≥ 0.7), at most
+//!   [`POSITION_MODE_FRACTION`] = 1/8 of ω_s, and lowered further until the gain margin is
+//!   [`POSITION_GAIN_MARGIN`] (10 dB) where the sensor sees the surface mode's resonance. The
+//!   margins are taken on the series impedance of the attachment and the flank, each with its
+//!   own damper (the mode's true damping: the attachment's damper sees only its share of the
+//!   deflection). Rudder baseline: the mode bound holds, ω_p = 36.3 rad/s, phase margin 88.8°,
+//!   gain margin 10.8 dB (rod sensor, ρ = 0.47); generated case 23 of seed 15 (7470 N·m, a
+//!   20 kg motor, ρ = 0.68) had −0.4 dB at the mode bound and limit-cycled at ±40 °/s until the
+//!   margin rule lowered ω_p from 50.7 to 15.3 rad/s;
 //! - **command shaping** (outside the loop): rate limiter at the target surface rate Ω_max
 //!   (times the arm b(θ): uniform surface rate over the stroke), linear below it with
 //!   bandwidth k_r = [`COMMAND_BANDWIDTH_RATIO`]/τ_f; then two first-order stages τ_f
@@ -80,6 +87,12 @@ pub const SPEED_ZERO_RATIO: f64 = 2.5;
 pub const SPEED_PHASE_MARGIN: f64 = 60.0;
 /// Phase margin the position loop is designed to (degrees).
 pub const POSITION_PHASE_MARGIN: f64 = 70.0;
+/// Smallest gain margin of the position loop (dB), on the series impedance of the
+/// attachment and the nut flank with the sensor where it is (the rod sensor sees the flank's
+/// share of the surface mode: a large share and a heavy drive side put a resonance peak of the
+/// mode into the loop; generated case 23 of seed 15 limit-cycled at −0.4 dB, its mode damped
+/// by the attachment's share of the deflection alone).
+pub const POSITION_GAIN_MARGIN: f64 = 10.0;
 /// Largest position crossover as a fraction of the surface/attachment mode.
 pub const POSITION_MODE_FRACTION: f64 = 0.125;
 /// Share of the spare torque (limit less design load) the shaped command's acceleration asks.
@@ -378,6 +391,16 @@ pub struct Loops {
     pub command_filter_time: f64,
     /// The surface on its attachment in series with one nut flank (rad/s).
     pub surface_mode: f64,
+    /// The attachment and the nut flank on their own, referred to the motor (stiffness
+    /// N·m/rad, damping N·m·s/rad): the loops' margins are taken on their series impedance.
+    pub attachment: (f64, f64),
+    pub flank: (f64, f64),
+    /// Share ρ of the mode's spring deflection the position sensor sees: it measures
+    /// x1 + ρ·(x2 − x1), the drive side x1 = φ1/N plus that share of the deflection to the
+    /// surface x2 = φ2/N. The rod sensor sits between the nut flank and the attachment:
+    /// ρ = k_a/(k_a + k_s) (in the frequency response, the ratio of the series impedance to
+    /// the flank's); the hinge-line sensor (`ctrl_surface_feedback`) sees the surface, ρ = 1.
+    pub sensor_share: f64,
 }
 
 /// Stability margins of a loop.
@@ -409,6 +432,9 @@ impl Loops {
             command_bandwidth: p.ctrl_command_bandwidth,
             command_filter_time: p.ctrl_command_filter_time,
             surface_mode: plant.surface_mode,
+            attachment: plant.attachment,
+            flank: plant.flank,
+            sensor_share: plant.sensor_share,
         })
     }
 
@@ -424,8 +450,15 @@ impl Loops {
     /// The spring–damper of the surface mode as an impedance on the speed difference,
     /// Z = k/s + c (N·m·s/rad).
     fn mode(&self, w: f64) -> Complex {
-        Complex::new(self.mode_damping, 0.0)
-            .plus(Complex::new(self.mode_stiffness, 0.0).over(Self::s(w)))
+        let (za, zs) = (
+            self.impedance(self.attachment, w),
+            self.impedance(self.flank, w),
+        );
+        Complex::ONE.over(Complex::ONE.over(za).plus(Complex::ONE.over(zs)))
+    }
+
+    fn impedance(&self, (k, c): (f64, f64), w: f64) -> Complex {
+        Complex::new(c, 0.0).plus(Complex::new(k, 0.0).over(Self::s(w)))
     }
 
     /// Motor speed per motor torque of the two-mass drive: the drive side J1 = J_eq − J2
@@ -457,21 +490,41 @@ impl Loops {
         l.over(Complex::ONE.plus(l))
     }
 
-    /// Open position loop (K_p/N)·T_v(s)/s.
+    /// What the position sensor sees per motor speed (referred),
+    /// (1 − ρ) + ρ·ω2/ω1 ([`Loops::sensor_share`]).
+    pub fn sensed_per_motor(&self, w: f64) -> Complex {
+        let share = if self.sensor_share >= 1.0 {
+            Complex::ONE
+        } else if self.sensor_share <= 0.0 {
+            Complex::new(0.0, 0.0)
+        } else {
+            self.mode(w).over(self.impedance(self.flank, w))
+        };
+        self.surface_per_motor(w)
+            .plus(Complex::new(-1.0, 0.0))
+            .times(share)
+            .plus(Complex::ONE)
+    }
+
+    /// Open position loop (K_p/N)·T_v(s)·sensed(s)/s.
     pub fn position_open(&self, w: f64) -> Complex {
         self.speed_closed(w)
+            .times(self.sensed_per_motor(w))
             .scale(self.position_gain / self.motor_per_rod)
             .over(Self::s(w))
     }
 
-    /// Rod position over shaped command with the speed feed-forward:
-    /// x/r = (N s + K_p)·T_v/(N s)/(1 + L_p) = (s·N/K_p + 1)·L_p/(1 + L_p).
+    /// Drive-side rod position x1 over shaped command with the speed feed-forward:
+    /// x1/r = (N s + K_p)·T_v/(N s)/(1 + L_p) (with the sensor on the drive side, ρ = 0,
+    /// (s·N/K_p + 1)·L_p/(1 + L_p)).
     pub fn tracking(&self, w: f64) -> Complex {
         let l = self.position_open(w);
         let ff = Self::s(w)
-            .scale(self.motor_per_rod / self.position_gain)
-            .plus(Complex::ONE);
-        ff.times(l).over(Complex::ONE.plus(l))
+            .scale(self.motor_per_rod)
+            .plus(Complex::new(self.position_gain, 0.0));
+        ff.times(self.speed_closed(w))
+            .over(Self::s(w).scale(self.motor_per_rod))
+            .over(Complex::ONE.plus(l))
     }
 
     /// The command shaping in its linear range, 1/((s/k_r + 1)(τ_f s + 1)²).
@@ -482,7 +535,7 @@ impl Loops {
         Complex::ONE.over(a.times(b).times(b))
     }
 
-    /// Command to surface angle, small signal: shaping × tracking × surface/rod.
+    /// Command to surface angle, small signal: shaping × tracking × surface/drive side.
     pub fn command_response(&self, w: f64) -> Complex {
         self.shaping(w)
             .times(self.tracking(w))
@@ -558,6 +611,10 @@ struct Plant {
     mode_damping: f64,
     motor_per_rod: f64,
     surface_mode: f64,
+    /// [`Loops::attachment`], [`Loops::flank`], [`Loops::sensor_share`].
+    attachment: (f64, f64),
+    flank: (f64, f64),
+    sensor_share: f64,
     arm0: f64,
 }
 
@@ -585,6 +642,15 @@ impl Plant {
             mode_damping: c_series / n2,
             motor_per_rod,
             surface_mode: arm0 * (k_series / a.surface_inertia).sqrt(),
+            // the rod sensor sits between the nut flank and the attachment: it sees the flank's
+            // share of the series deflection; the hinge-line sensor sees the surface
+            sensor_share: if a.surface_feedback {
+                1.0
+            } else {
+                a.attachment_stiffness / (a.attachment_stiffness + a.screw.stiffness)
+            },
+            attachment: (a.attachment_stiffness / n2, a.attachment_damping / n2),
+            flank: (a.screw.stiffness / n2, a.screw.damping / n2),
             arm0,
         }
     }
@@ -633,7 +699,8 @@ impl DesignSlew<'_> {
             let r1_dot = (k_r * (self.step - r1)).clamp(-rod_rate, rod_rate);
             let r2_dot = (r1 - r2) / tau;
             let r_dot = (r2 - r) / tau;
-            let speed_demand = (n * r_dot + self.position_gain * (r - p1 / n))
+            let sensed = (p1 + pl.sensor_share * (p2 - p1)) / n;
+            let speed_demand = (n * r_dot + self.position_gain * (r - sensed))
                 .clamp(-self.speed_limit, self.speed_limit);
             let err = speed_demand - w1;
             let unlimited = self.speed_gain * err + q;
@@ -781,6 +848,9 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
         command_bandwidth: COMMAND_BANDWIDTH_RATIO / torque_filter_time,
         command_filter_time: torque_filter_time,
         surface_mode: plant.surface_mode,
+        attachment: plant.attachment,
+        flank: plant.flank,
+        sensor_share: plant.sensor_share,
     };
     let pm = |omega_p: f64| {
         let l = loops(omega_p * n);
@@ -796,6 +866,14 @@ pub fn design(p: &Parameters, t: &Targets) -> Result<Gains, String> {
         }
     }
     let omega_p = w_lo.min(POSITION_MODE_FRACTION * plant.surface_mode);
+    // and a gain margin where the sensor sees the surface mode: the loop gain scales with K_p
+    // at every frequency (the phase does not), so the margin in dB falls by 20·log10 of it
+    let gain_margin = Loops::margins(|w| loops(omega_p * n).position_open(w)).gain_margin_db;
+    let omega_p = if gain_margin < POSITION_GAIN_MARGIN {
+        omega_p * 10f64.powf((gain_margin - POSITION_GAIN_MARGIN) / 20.0)
+    } else {
+        omega_p
+    };
 
     // the ring of the design hinge-moment step: the shaped command reaches its rate only once
     // the surface mode's ring has decayed into the room below the rate limit
@@ -1073,13 +1151,16 @@ mod tests {
         assert!((q.ctrl_speed_gain / (j1 * l.surface_mode) - 1.0).abs() < 1e-12);
         assert!(speed.crossover <= omega_c / SPEED_SEPARATION, "{speed:?}");
         assert!(speed.phase_margin >= SPEED_PHASE_MARGIN, "{speed:?}");
-        // position loop: the stated phase margin (or more where the surface mode caps it), a
-        // gain margin of at least 10 dB, the crossover at most an eighth of the surface mode
+        // position loop: the stated phase margin (or more where the surface mode caps it), the
+        // stated gain margin, the crossover at most an eighth of the surface mode
         assert!(
             position.phase_margin >= POSITION_PHASE_MARGIN - 1e-6,
             "{position:?}"
         );
-        assert!(position.gain_margin_db >= 10.0, "{position:?}");
+        assert!(
+            position.gain_margin_db >= POSITION_GAIN_MARGIN - 1e-6,
+            "{position:?}"
+        );
         let omega_p = q.ctrl_position_gain / l.motor_per_rod;
         assert!(omega_p <= POSITION_MODE_FRACTION * l.surface_mode * (1.0 + 1e-12));
         // the loop crosses over near K_p/N (the closed speed loop is near 1 there)
@@ -1087,10 +1168,19 @@ mod tests {
             (position.crossover / omega_p - 1.0).abs() < 0.15,
             "{position:?}"
         );
-        // at the surface mode the position loop's gain is small (the rod sees that mode)
-        let at_mode = 20.0 * l.position_open(l.surface_mode).norm().log10();
-        eprintln!("position loop gain at the surface mode {at_mode:.1} dB");
-        assert!(at_mode < -12.0, "{at_mode} dB");
+        // at the surface mode the loop through the drive side is small (the mode bound), and
+        // the rod sensor's share of the mode (the flank's) takes it no higher than the gain
+        // margin allows
+        let drive_side = Loops {
+            sensor_share: 0.0,
+            ..l
+        };
+        let at_mode = |l: &Loops| 20.0 * l.position_open(l.surface_mode).norm().log10();
+        let (driven, sensed) = (at_mode(&drive_side), at_mode(&l));
+        eprintln!("position loop gain at the surface mode {driven:.1} dB, sensed {sensed:.1} dB");
+        assert!(driven < -12.0, "{driven} dB");
+        assert!(l.sensor_share > 0.3 && sensed > driven, "{sensed} dB");
+        assert!(sensed < -POSITION_GAIN_MARGIN + 1.0, "{sensed} dB");
         // small signal, command to rod: no resonance peak (≤ 0 dB within 0.01 dB)
         let peak = Loops::peak_db(|w| l.command_response(w));
         eprintln!("command response peak {peak:.3} dB");
