@@ -6,7 +6,7 @@
 use ema_size::requirements::class::{self, Criterion, Installation};
 use ema_size::requirements::generate;
 use ema_size::requirements::template::{self, SurfaceClass};
-use ema_size::requirements::{self, Requirements};
+use ema_size::requirements::{self, Feedback, Requirements};
 use std::path::{Path, PathBuf};
 
 fn cases_dir() -> PathBuf {
@@ -60,7 +60,8 @@ fn every_case_file_loads_and_the_corpus_spans_the_class() {
     assert!(ailerons.iter().any(|&m| m <= 500.0) && ailerons.iter().any(|&m| m >= 2000.0));
     // new files rely on the defaults of ema-brief §6.2 and still load
     let tab = requirements::load_case(&cases_dir().join("tab-28v.toml")).unwrap();
-    assert_eq!(tab.defaulted.len(), 12);
+    assert_eq!(tab.defaulted.len(), 13, "{:?}", tab.defaulted);
+    assert!(tab.defaulted.iter().any(|k| k == "control.feedback"));
     assert_eq!(tab.requirements.envelope.voltage, (22.0, 29.0));
 }
 
@@ -81,6 +82,20 @@ fn the_corpus_is_well_posed_except_the_earlier_ring_limited_aileron() {
             continue;
         }
         assert!(i.well_posed(), "{}: {}", r.name, i.describe());
+        if r.feedback == Feedback::Surface {
+            // the hinge-line sensor is there for a reason: on the rod the static deflection
+            // would leave no room
+            let rod = Requirements {
+                feedback: Feedback::Rod,
+                ..r.clone()
+            };
+            assert_eq!(
+                Installation::of(&rod).violated(),
+                vec![Criterion::StaticDeflection],
+                "{}",
+                r.name
+            );
+        }
         if EARLIER.contains(&r.name.as_str()) {
             continue;
         }
@@ -149,7 +164,7 @@ fn init_templates_load_for_every_class() {
             assert!((a / b - 1.0).abs() < 1e-5, "{file}: {a} against {b}");
         }
         // it relies on the defaults and says so
-        assert_eq!(case.defaulted.len(), 12, "{file}");
+        assert_eq!(case.defaulted.len(), 13, "{file}: {:?}", case.defaulted);
         assert_eq!(r.envelope, example.envelope, "{file}");
         assert!(text.contains("default (ema-brief §6.2)"), "{file}");
         // every key documented, every value marked as an example

@@ -6,7 +6,7 @@ mod common;
 
 use common::catalogs;
 use ema_size::catalog::GearType;
-use ema_size::requirements::{Requirements, rudder};
+use ema_size::requirements::{Feedback, Requirements, rudder};
 use ema_size::sizing::outcome::Scope;
 use ema_size::sizing::{self, Cause, SizingError, installation};
 
@@ -52,12 +52,12 @@ fn stated_stiffness(detail: &str) -> f64 {
     number.parse::<f64>().expect(detail) * 1e6
 }
 
-/// Exit 3, installation, naming `figure`; then the stated stiffness sizes and passes.
-fn named_and_true(mut req: Requirements, figure: &str) {
+/// Sizes `req` (nominal scope), which must exit 3 with the installation as the cause: its
+/// binding constraint and detail.
+fn installation_exit(req: &Requirements) -> (String, String) {
     let (c, f) = catalogs();
-    let e = sizing::size_in(&req, c, f, Scope::Nominal).unwrap_err();
+    let e = sizing::size_in(req, c, f, Scope::Nominal).unwrap_err();
     eprintln!("{}: {e}", req.name);
-    assert_eq!(e.exit_code(), 3);
     let SizingError::Infeasible {
         cause,
         constraint,
@@ -66,7 +66,14 @@ fn named_and_true(mut req: Requirements, figure: &str) {
     else {
         panic!("{e:?}")
     };
-    assert_eq!(*cause, Cause::Installation, "{e}");
+    assert_eq!((*cause, e.exit_code()), (Cause::Installation, 3), "{e}");
+    (constraint.clone(), detail.clone())
+}
+
+/// Exit 3, installation, naming `figure`; then the stated stiffness sizes and passes.
+fn named_and_true(mut req: Requirements, figure: &str) {
+    let (c, f) = catalogs();
+    let (constraint, detail) = &installation_exit(&req);
     assert!(constraint.contains(figure), "{constraint}");
     assert!(
         detail.contains(&format!("{:.1} N/um", req.attachment_stiffness * 1e-6)),
@@ -109,4 +116,35 @@ fn the_rudder_is_well_posed() {
     // ema-brief §7: the rudder rings at about 21 deg/s against 40 deg/s
     assert!((f.ring.to_degrees() - 21.3).abs() < 0.5, "{f:?}");
     assert!(f.static_deflection < installation::WELL_POSED_DEFLECTION * f.deflection_allowance);
+}
+
+/// cases/rudder-hinge-sensor.toml: the rudder on a 120 N/um fin attachment held to 0.2 %.
+fn hinge_sensor_case() -> Requirements {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../cases/rudder-hinge-sensor.toml");
+    ema_size::requirements::load(&path).unwrap()
+}
+
+#[test]
+fn a_static_deflection_the_rod_sensor_leaves_is_named_with_the_hinge_line_sensor_which_sizes() {
+    let surface = hinge_sensor_case();
+    assert_eq!(surface.feedback, Feedback::Surface);
+    let fig = installation::Figures::new(&surface);
+    // the fin attachment deflects more than the whole 0.2 % allowance: no rod-closed loop
+    // can hold the surface there
+    assert!(fig.static_deflection > fig.deflection_allowance, "{fig:?}");
+    let mut rod = surface.clone();
+    rod.feedback = Feedback::Rod;
+    let (constraint, detail) = &installation_exit(&rod);
+    assert!(constraint.contains("static deflection"), "{constraint}");
+    assert!(
+        detail.contains("[control] feedback = \"surface\""),
+        "{detail}"
+    );
+    // the option it names: the same case with the sensor on the hinge line sizes and passes
+    installation::check(&surface).expect("the ring and the mode leave room");
+    let (c, f) = catalogs();
+    let o = sizing::size_in(&surface, c, f, Scope::Nominal).expect("sizes");
+    let v = &o.chosen().verification;
+    assert!(v.pass, "{:?}", v.checks);
 }

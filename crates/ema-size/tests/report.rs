@@ -28,6 +28,7 @@ const FMU: Option<&str> = Some("EMA.fmu");
 fn case() -> Requirements {
     Requirements {
         tolerances: Vec::new(),
+        feedback: ema_size::requirements::Feedback::Rod,
         name: "rudder".into(),
         description: "Rudder EMA: 30 deg step against 3050 N·m".into(),
         deflection_range: (-30f64.to_radians(), 30f64.to_radians()),

@@ -6,7 +6,7 @@ use super::{X_NAMES, design_vector};
 use crate::catalog::GearType;
 use crate::error::SimulationError;
 use crate::requirements::tolerances::{Distribution, Tolerance, Toleranced};
-use crate::requirements::{Direction, Envelope, Requirements, SmallSignal};
+use crate::requirements::{Direction, Envelope, Feedback, Requirements, SmallSignal};
 use crate::sizing::outcome::{
     Check, Component, ComponentKind, ConstraintReport, Design, SizingOutcome, SnapPenalty, Verdict,
     VerdictKind, Verification, nan_if_null,
@@ -319,6 +319,8 @@ pub enum ReportReadError {
     Tolerance(String),
     #[error("case.envelope.load_directions: {0}")]
     Direction(String),
+    #[error("case.feedback: {0}")]
+    Feedback(String),
 }
 
 /// `parameters` of report.json: every name must be a parameter of the EMA FMU.
@@ -427,6 +429,10 @@ pub struct ReportCase {
     pub envelope: ReportEnvelope,
     /// The case's `[small_signal]`.
     pub small_signal: ReportSmallSignal,
+    /// The case's `[control] feedback`: "rod" or "surface" (a report written before the key
+    /// existed: the rod, which was then the only sensor).
+    #[serde(default = "rod_feedback")]
+    pub feedback: String,
     /// The case's `[tolerances]` (empty without them), for Monte-Carlo studies of the design.
     pub tolerances: Vec<ReportTolerance>,
 }
@@ -504,6 +510,10 @@ impl ReportTolerance {
     }
 }
 
+fn rod_feedback() -> String {
+    Feedback::Rod.name().to_string()
+}
+
 impl ReportCase {
     pub fn new(r: &Requirements) -> ReportCase {
         ReportCase {
@@ -549,6 +559,7 @@ impl ReportCase {
                 resonance_peak: si(r.small_signal.resonance_peak_db, "dB"),
                 frequency_amplitude: si(r.small_signal.frequency_amplitude, "rad"),
             },
+            feedback: r.feedback.name().to_string(),
             tolerances: r.tolerances.iter().map(ReportTolerance::new).collect(),
         }
     }
@@ -626,6 +637,15 @@ impl ReportCase {
                 resonance_peak_db: self.small_signal.resonance_peak.value,
                 frequency_amplitude: self.small_signal.frequency_amplitude.value,
             },
+            feedback: Feedback::ALL
+                .into_iter()
+                .find(|f| f.name() == self.feedback)
+                .ok_or_else(|| {
+                    ReportReadError::Feedback(format!(
+                        "{:?} is not a position sensor (rod, surface)",
+                        self.feedback
+                    ))
+                })?,
             tolerances: self
                 .tolerances
                 .iter()
@@ -680,8 +700,8 @@ mod tests {
         let j = serde_json::to_value(&case).unwrap();
         let rows = requirement_rows(&r);
         // every row of report.md's case table, and only those (+ name, description, gears,
-        // tolerances, envelope, small signal)
-        assert_eq!(j.as_object().unwrap().len(), rows.len() + 6);
+        // tolerances, envelope, small signal, feedback)
+        assert_eq!(j.as_object().unwrap().len(), rows.len() + 7);
         assert!(!r.tolerances.is_empty(), "the rudder case has tolerances");
         assert_eq!(
             j["tolerances"].as_array().unwrap().len(),

@@ -6,6 +6,7 @@ use super::format::{
     signed_pct,
 };
 use super::{PLOT_FILES, ReqValue, X_NAMES, design_vector, requirement_rows, snapped_x};
+use crate::requirements::Feedback;
 use crate::sizing::outcome::{Component, Design, GearVerdict, SizingOutcome, Verdict, VerdictKind};
 use ema::model::variables::{VARIABLES, by_name};
 use fmi_export::contract::{Causality, VarType};
@@ -181,11 +182,16 @@ fn requirements(md: &mut String, outcome: &SizingOutcome) {
         .collect();
     let _ = writeln!(
         md,
-        "\nObjective f = α1·mass (kg) + α2·peak current (A); gear types tried: {}.\n",
+        "\nObjective f = α1·mass (kg) + α2·peak current (A); gear types tried: {}. Position \
+         sensor: {} (`[control] feedback`).\n",
         if gears.is_empty() {
             "none listed".to_string()
         } else {
             gears.join(", ")
+        },
+        match outcome.case.feedback {
+            Feedback::Rod => "on the rod",
+            Feedback::Surface => "on the surface's hinge line",
         }
     );
 }

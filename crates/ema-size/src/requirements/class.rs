@@ -4,7 +4,9 @@
 //! The three installation criteria of §7, on the horn radius r, the attachment stiffness k,
 //! the surface inertia J, the design hinge moment M ([`Installation::of`]):
 //! - **static deflection**: the surface's deflection on the attachment under M, M/(k·r²),
-//!   below ⅓ of the steady-state-error allowance (`steady_state_error`·|step|);
+//!   below ⅓ of the steady-state-error allowance (`steady_state_error`·|step|), when the
+//!   loop is closed on the rod; with the sensor on the surface's hinge line (`[control]
+//!   feedback = "surface"`) the loop corrects it and it is no criterion;
 //! - **ring**: the surface's rate ring after the hinge-moment step, about M/√(k·r²·J), below ⅔
 //!   of `max_rate` (the rudder of §6: 21 °/s against 40 °/s);
 //! - **mode**: the surface/attachment mode r·√(k/J) at least 5× the position-loop bandwidth,
@@ -14,9 +16,9 @@
 //! rate plus an acceleration allowance), an estimate stated here; the sizing's own floor
 //! (from the motor's acceleration and the command shaping) may replace it.
 
-use super::Requirements;
 use super::document::{Document, InputError};
 use super::schema::{self, Raw};
+use super::{Feedback, Requirements};
 
 /// N·m, the design hinge moment (§7).
 pub const HINGE_MOMENT: (f64, f64) = (50.0, 10e3);
@@ -122,6 +124,8 @@ pub struct Installation {
     pub ring: (f64, f64),
     /// rad/s: r·√(k/J) and 5× [`bandwidth_estimate`]; must be at least.
     pub mode: (f64, f64),
+    /// Where the position sensor is: the static deflection counts only on the rod.
+    pub feedback: Feedback,
 }
 
 impl Installation {
@@ -139,13 +143,17 @@ impl Installation {
             ),
             ring: (m / (k * rr * rr * j).sqrt(), RING_SHARE * r.max_rate),
             mode: (rr * (k / j).sqrt(), MODE_RATIO * bandwidth_estimate(r)),
+            feedback: r.feedback,
         }
     }
 
     /// Whether criterion `c` holds.
     pub fn holds(&self, c: Criterion) -> bool {
         match c {
-            Criterion::StaticDeflection => self.static_deflection.0 < self.static_deflection.1,
+            Criterion::StaticDeflection => {
+                self.feedback == Feedback::Surface
+                    || self.static_deflection.0 < self.static_deflection.1
+            }
             Criterion::Ring => self.ring.0 < self.ring.1,
             Criterion::Mode => self.mode.0 >= self.mode.1,
         }
@@ -177,8 +185,12 @@ impl Installation {
     /// mode 410.8 rad/s (limit 200 rad/s)".
     pub fn describe(&self) -> String {
         let f = |x: f64| crate::report::format::sig_trim(x, 4);
+        let sensor = match self.feedback {
+            Feedback::Rod => "",
+            Feedback::Surface => ", not a criterion: the sensor is on the hinge line",
+        };
         format!(
-            "static deflection {}° (limit {}°), ring {} °/s (limit {} °/s), mode {} rad/s \
+            "static deflection {}° (limit {}°{sensor}), ring {} °/s (limit {} °/s), mode {} rad/s \
              (limit {} rad/s)",
             f(self.static_deflection.0.to_degrees()),
             f(self.static_deflection.1.to_degrees()),

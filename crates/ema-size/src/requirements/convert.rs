@@ -2,9 +2,9 @@
 //! then the checks between values (module doc of [`crate::requirements`]); and back, a case
 //! as a case file in SI units ([`to_toml`]).
 
-use super::Requirements;
 use super::document::{Document, InputError};
 use super::schema::{CaseFile, Dim, Entry, GearList, Q, Raw, Text};
+use super::{Feedback, Requirements};
 use crate::catalog::GearType;
 use crate::units::{self, Bare, UnitError};
 use std::f64::consts::PI;
@@ -162,6 +162,12 @@ pub(super) fn requirements(c: &CaseFile, doc: &Document) -> Requirements {
             resonance_peak_db: f64::NAN,
             frequency_amplitude: f64::NAN,
         },
+        feedback: c
+            .control
+            .as_ref()
+            .and_then(|k| k.feedback.as_ref())
+            .map(|f| doc.ok(feedback(f, doc)).unwrap_or_default())
+            .unwrap_or_default(),
         tolerances: match &c.tolerances {
             Some(t) => super::tolerances::read(t, doc),
             None => Vec::new(),
@@ -172,6 +178,31 @@ pub(super) fn requirements(c: &CaseFile, doc: &Document) -> Requirements {
     req.envelope = super::envelope::envelope(c, &req, doc);
     req.small_signal = super::envelope::small_signal(c, &req, doc);
     req
+}
+
+/// `[control] feedback`: one of [`Feedback::ALL`]'s names.
+fn feedback(t: &Text, doc: &Document) -> Result<Feedback, InputError> {
+    let valid = || {
+        Feedback::ALL
+            .iter()
+            .map(|f| format!("{:?}", f.name()))
+            .collect::<Vec<_>>()
+            .join(" or ")
+    };
+    let name = t.text(doc)?;
+    Feedback::ALL
+        .into_iter()
+        .find(|f| f.name() == name)
+        .ok_or_else(|| {
+            doc.at(
+                &t.raw.span(),
+                format!(
+                    "unknown position sensor {name:?}; expected {} (where the servo's position \
+                     sensor is: on the rod, or on the surface's hinge line)",
+                    valid()
+                ),
+            )
+        })
 }
 
 /// `value` of key `q` must be > 0 (or ≥ 0 when `zero_ok`); an error is recorded in `doc`.
@@ -530,6 +561,7 @@ pub(super) fn to_toml(r: &Requirements, header: &str) -> String {
         ),
     ];
     sections.extend(super::envelope::to_toml(r));
+    sections.push(("control", vec![("feedback", string(r.feedback.name()))]));
     if !r.tolerances.is_empty() {
         sections.push(("tolerances", super::tolerances::to_toml(&r.tolerances)));
     }

@@ -37,7 +37,7 @@
 use super::class::{self, Criterion, Generated, Installation};
 use super::envelope::{Envelope, SmallSignal};
 use super::template::{case_file, perpendicular_at_mid_travel};
-use super::{InputError, Requirements};
+use super::{Feedback, InputError, Requirements};
 use crate::catalog::GearType;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
@@ -203,6 +203,7 @@ fn attempt(
         gear_types: vec![GearType::Spur, GearType::Helical],
         envelope: Envelope::default_for(voltage).expect("a bus class's voltage"),
         small_signal: SmallSignal::default_for(travel, step.to_radians()),
+        feedback: Feedback::Rod,
         tolerances: Vec::new(),
     };
     // the stiffness each criterion needs (independent of the stiffness it is judged at)

@@ -173,8 +173,35 @@ pub struct Requirements {
     pub envelope: Envelope,
     /// `[small_signal]`: small steps, limit cycle, frequency response.
     pub small_signal: SmallSignal,
+    /// `[control] feedback`: where the servo's position sensor is.
+    pub feedback: Feedback,
     /// The `[tolerances]` of the Monte-Carlo study, in key order; empty without the section.
     pub tolerances: Vec<tolerances::Tolerance>,
+}
+
+/// Where the servo's position sensor is (`[control] feedback`, the FMU's
+/// `ctrl_surface_feedback`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Feedback {
+    /// On the rod (an LVDT in the actuator, the case study's): the loop holds the rod, and the
+    /// attachment's deflection under the hinge moment adds to the surface's error.
+    #[default]
+    Rod,
+    /// On the surface's hinge line (an RVDT): the loop holds the surface, through the
+    /// attachment's compliance (its static deflection is corrected; its mode is in the loop).
+    Surface,
+}
+
+impl Feedback {
+    pub const ALL: [Feedback; 2] = [Feedback::Rod, Feedback::Surface];
+
+    /// The case-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Feedback::Rod => "rod",
+            Feedback::Surface => "surface",
+        }
+    }
 }
 
 /// The rudder case of ema-brief §6, embedded in the binary.
@@ -212,8 +239,8 @@ pub fn parse(text: &str, file: &str) -> Result<Requirements, InputError> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
     pub requirements: Requirements,
-    /// The `[envelope]` and `[small_signal]` keys the file leaves to their defaults
-    /// (ema-brief §6.2), as `section.key`, in schema order.
+    /// The `[envelope]`, `[small_signal]` and `[control]` keys the file leaves to their
+    /// defaults (ema-brief §6.2; the rod sensor), as `section.key`, in schema order.
     pub defaulted: Vec<String>,
     /// The `[generated]` section of a case drawn by `ema-size cases random`.
     pub generated: Option<class::Generated>,
@@ -248,6 +275,7 @@ pub fn read(text: &str, file: &str) -> Result<Case, InputError> {
             "small_signal",
             <schema::SmallSignal as schema::Entry>::keys(),
         ),
+        ("control", <schema::Control as schema::Entry>::keys()),
     ] {
         for key in keys.into_iter().flatten() {
             if !doc.has(section, key.name) {

@@ -397,6 +397,8 @@ table! {
         /// Small-step and frequency-response quality; optional, each key defaulting to
         /// ema-brief §6.2's values (`envelope.rs`).
         small_signal: Option<SmallSignal>,
+        /// The servo's position sensor; optional (the rod).
+        control: Option<Control>,
         /// For `ema-size montecarlo`; optional.
         tolerances: Option<Tolerances>,
         /// Written by `ema-size cases random`; optional.
@@ -509,6 +511,14 @@ table! {
         resonance_peak: Option<Q<Level>>,
         /// Command amplitude of the frequency response.
         frequency_amplitude: Option<Q<Angle>>,
+    }
+}
+
+table! {
+    /// `[control]`: the servo's choices the case makes.
+    Control {
+        /// `rod` (default) or `surface`: where the position sensor is.
+        feedback: Option<Text>,
     }
 }
 

@@ -6,8 +6,8 @@
 //! (ema-brief §6.2, [`super::envelope`]) when the case's values are the defaults, so the file
 //! relies on them and shows them; a value that differs is written as a key.
 
-use super::Requirements;
 use super::envelope::{DEFAULT_NOTE, Direction, Envelope, SmallSignal};
+use super::{Feedback, Requirements};
 use crate::catalog::GearType;
 use crate::report::format::sig_trim;
 
@@ -157,6 +157,7 @@ impl SurfaceClass {
             gear_types: vec![GearType::Spur, GearType::Helical, GearType::Bevel],
             envelope: Envelope::default_for(voltage).expect("a bus class's voltage"),
             small_signal: SmallSignal::default_for(travel, step),
+            feedback: Feedback::Rod,
             tolerances: Vec::new(),
         }
     }
@@ -353,6 +354,13 @@ pub const KEYS: &[(&str, &str, &str)] = &[
         "frequency_amplitude",
         "angle: command amplitude of the frequency response",
     ),
+    (
+        "control",
+        "feedback",
+        "\"rod\" or \"surface\": where the position sensor is: on the rod (the loop holds the rod; \
+         the attachment's deflection adds to the surface's error) or on the surface's hinge line \
+         (the loop holds the surface through the attachment)",
+    ),
 ];
 
 fn num(x: f64) -> String {
@@ -436,6 +444,7 @@ fn values(r: &Requirements) -> Vec<String> {
         deg(s.limit_cycle),
         format!("\"{} dB\"", num(s.resonance_peak_db)),
         deg(s.frequency_amplitude),
+        quote(r.feedback.name()),
     ]
 }
 
@@ -449,6 +458,7 @@ pub fn case_file(r: &Requirements, header: &str, note: &dyn Fn(&str) -> String) 
     let defaults = Requirements {
         envelope: Envelope::default_for(r.supply_voltage).unwrap_or_else(|| r.envelope.clone()),
         small_signal: SmallSignal::default_for(r.deflection_range, r.step_command),
+        feedback: Feedback::default(),
         ..r.clone()
     };
     let (mine, theirs) = (values(r), values(&defaults));
@@ -458,10 +468,11 @@ pub fn case_file(r: &Requirements, header: &str, note: &dyn Fn(&str) -> String) 
         if *sec != section {
             section = sec;
             out.push_str(&format!("\n[{sec}]\n"));
-            if matches!(*sec, "envelope" | "small_signal") {
+            if matches!(*sec, "envelope" | "small_signal" | "control") {
                 out.push_str(&format!(
                     "# Optional section, each key too: a key left out (or commented out, as \
-                     here) takes the {DEFAULT_NOTE}, shown.\n"
+                     here) takes the {}, shown.\n",
+                    default_note(sec)
                 ));
             }
         }
@@ -472,14 +483,24 @@ pub fn case_file(r: &Requirements, header: &str, note: &dyn Fn(&str) -> String) 
                 out.push_str(&format!("# {line}\n"));
             }
         }
-        let optional = matches!(*sec, "envelope" | "small_signal");
+        let optional = matches!(*sec, "envelope" | "small_signal" | "control");
         if optional && mine[k] == theirs[k] {
-            out.push_str(&format!("# {key} = {}  # {DEFAULT_NOTE}\n", mine[k]));
+            out.push_str(&format!("# {key} = {}  # {}\n", mine[k], default_note(sec)));
         } else {
             out.push_str(&format!("{key} = {}\n", mine[k]));
         }
     }
     out
+}
+
+/// What the default of an optional section's key is: the brief's qualification values, or
+/// the case study's rod sensor.
+fn default_note(section: &str) -> &'static str {
+    if section == "control" {
+        "default (the rod sensor of the case study)"
+    } else {
+        DEFAULT_NOTE
+    }
 }
 
 /// The case template `ema-size init --class` writes: [`SurfaceClass::example`] as a
@@ -506,9 +527,9 @@ pub fn init(class: SurfaceClass) -> String {
     );
     let note = |key: &str| match key {
         "name" | "description" => String::new(),
-        k if KEYS
-            .iter()
-            .any(|(s, kk, _)| *kk == k && matches!(*s, "envelope" | "small_signal")) =>
+        k if KEYS.iter().any(|(s, kk, _)| {
+            *kk == k && matches!(*s, "envelope" | "small_signal" | "control")
+        }) =>
         {
             String::new()
         }

@@ -1,9 +1,11 @@
 //! What the installation allows, before sizing (ema-brief §7): the surface on its attachment
 //! (stiffness k at the horn's arm b, surface inertia I_s) under the design hinge-moment step M.
-//! With the loop closed on the rod, no actuator changes these figures:
-//! - **static deflection** M/(k·b²) of the surface on its attachment: part of the steady-state
-//!   error whatever the actuator holds; it must be below the allowance (steady-state error
-//!   × step);
+//! No actuator changes these figures:
+//! - **static deflection** M/(k·b²) of the surface on its attachment: with the loop closed on
+//!   the rod (`[control] feedback = "rod"`, the default) part of the steady-state error
+//!   whatever the actuator holds; it must be below the allowance (steady-state error × step).
+//!   With the sensor on the surface's hinge line (`feedback = "surface"`) the loop holds the
+//!   surface and corrects it, so it is no criterion; the error names that option;
 //! - **ring** after the hinge-moment step, rate amplitude M/(b·√(k·I_s)) = M/√(k·b²·I_s): it adds
 //!   to the slew rate and must leave room below the maximum rate (the ring rule's bound of
 //!   `ema::model::tuning::ring_filter_floor`);
@@ -15,7 +17,7 @@
 
 use super::reference::{RATE_FRACTION, ring};
 use super::{Cause, SizingError};
-use crate::requirements::Requirements;
+use crate::requirements::{Feedback, Requirements};
 use ema::model::tuning::RING_ALLOWANCE;
 
 /// ema-brief §7: a well-posed installation deflects statically by less than this fraction of
@@ -75,14 +77,23 @@ fn ring_stiffness(f: &Figures, k: f64, max_rate: f64) -> f64 {
     k * (f.ring / (WELL_POSED_RING * max_rate)).powi(2)
 }
 
-/// The attachment stiffness (N/m) at which both figures are at ema-brief §7's well-posed
-/// fractions, never below the case's own: what [`check`] names when it fails.
+/// The static deflection is part of the surface's error: the loop is closed on the rod.
+fn deflection_counts(req: &Requirements) -> bool {
+    req.feedback == Feedback::Rod
+}
+
+/// The attachment stiffness (N/m) at which the figures that count ([`check`]) are at
+/// ema-brief §7's well-posed fractions, never below the case's own: what [`check`] names when
+/// it fails.
 pub fn stiffness_that_would_do(req: &Requirements) -> f64 {
     let f = Figures::new(req);
     let k = req.attachment_stiffness;
-    deflection_stiffness(&f, k)
-        .max(ring_stiffness(&f, k, req.max_rate))
-        .max(k)
+    let deflection = if deflection_counts(req) {
+        deflection_stiffness(&f, k)
+    } else {
+        0.0
+    };
+    deflection.max(ring_stiffness(&f, k, req.max_rate)).max(k)
 }
 
 /// [`Cause::Installation`] when the attachment's static deflection or its ring leaves no room
@@ -91,7 +102,7 @@ pub fn check(req: &Requirements) -> Result<Figures, SizingError> {
     let f = Figures::new(req);
     let k = req.attachment_stiffness;
     let mut faults: Vec<(&str, String, f64)> = Vec::new();
-    if f.static_deflection >= f.deflection_allowance {
+    if deflection_counts(req) && f.static_deflection >= f.deflection_allowance {
         faults.push((
             "static deflection",
             format!(
@@ -129,6 +140,12 @@ pub fn check(req: &Requirements) -> Result<Figures, SizingError> {
         return Ok(f);
     }
     let needed = faults.iter().map(|x| x.2).fold(k, f64::max);
+    let surface_sensor = if faults.iter().any(|x| x.0 == "static deflection") {
+        "; or, for the static deflection, the position sensor on the surface's hinge line \
+         ([control] feedback = \"surface\"): the loop then holds the surface and corrects it"
+    } else {
+        ""
+    };
     Err(SizingError::Infeasible {
         cause: Cause::Installation,
         constraint: format!(
@@ -138,7 +155,7 @@ pub fn check(req: &Requirements) -> Result<Figures, SizingError> {
         detail: format!(
             "the installation (attachment {:.1} N/um) {}; an attachment of {:.1} N/um \
              (static deflection at most 1/3 of the allowance, ring at most 2/3 of max_rate: \
-             ema-brief §7) would do",
+             ema-brief §7) would do{surface_sensor}",
             k * 1e-6,
             faults
                 .iter()

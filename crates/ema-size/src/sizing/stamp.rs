@@ -123,6 +123,7 @@ pub fn design_parameters(req: &Requirements, c: &Candidate) -> Result<Parameters
     p.surface_inertia = req.surface_inertia;
     p.attachment_stiffness = req.attachment_stiffness;
     p.attachment_damping = req.attachment_damping;
+    p.ctrl_surface_feedback = req.feedback == crate::requirements::Feedback::Surface;
     // motor
     p.motor_stall_torque = motor.stall_torque;
     p.motor_stall_current = motor.stall_current;
