@@ -10,12 +10,10 @@ are sized by `ema-size size`, and for each:
   and it is true: the change the tool names in infeasible.json (a longer settling time, a stiffer
   attachment, ...) relaxes exactly that cause, and the relaxed case sizes and passes.
 
-No FMU may fail to instantiate. The target, at least 95 % of the well-posed generated cases
-passing, is not reached yet: a strict xfail holds it (it fails the day it passes, to be made a
-plain test), and a regression floor holds the pass rate measured now. Two open failures of
-issue 15 are xfails that name what failed: a generated case whose sized design fails its own
-verification (exit 3, no cause, no EMA.fmu), and one whose named cause, relaxed, leaves another;
-every case of cases/ must pass outright, and any other outcome must be right.
+No FMU may fail to instantiate; no case may end on a design that fails its own verification
+(exit 3 without a cause) or on a named cause that, relaxed, leaves another. At least 95 % of
+the well-posed generated cases pass directly (exit 0), and a regression floor holds the pass
+rate measured now.
 """
 from __future__ import annotations
 
@@ -154,61 +152,47 @@ def test_every_case_of_the_corpus_passes_or_names_a_true_cause(case):
     judge(v)
 
 
-def open_failure(v: Verdict) -> bool:
-    """The open cause of issue 15 that the tool does not yet overcome on every generated case:
-    a design sized for the case that its own verification fails (exit 3, no cause: the heavy
-    270 V surfaces whose only motors are estimated windings at their peak-torque limit, which
-    cannot brake the full aiding hinge moment, so the rate exceeds max_rate with another figure
-    and the slew correction does not apply). The tool writes no EMA.fmu for it and says which
-    check fails."""
-    return v.returncode == 3 and v.cause is None and "fails verification" in v.output
-
-
 @pytest.mark.parametrize("index", range(COUNT))
 def test_generated_cases_pass_or_name_a_true_cause(index):
-    case = generated()[index]
-    v = verdict(case)
-    if open_failure(v):
-        pytest.xfail(f"open (issue 15, design fails its verification): {v.describe()[:600]}")
-    if v.cause is not None:
-        assert v.cause in CAUSES, v.describe()
-        if not (v.relaxed is not None and v.relaxed.passed):
-            # open (issue 15): the relaxed case stops on another cause, or its design fails
-            # its verification: the named cause was not the only one
-            pytest.xfail(f"open (issue 15, named cause not the only one): {v.describe()[:300]} "
-                         f"--- relaxed: {v.relaxed.describe()[:300] if v.relaxed else ''}")
+    v = verdict(generated()[index])
+    print("\n".join([f"{v.case.name}: exit {v.returncode} {v.cause or ''}", *v.rows]))
     judge(v)
 
 
-def pass_rate() -> tuple[int, int]:
+def pass_rate() -> tuple[int, int, int]:
+    """(passed directly, passed once the named cause is relaxed, well-posed): a case passes
+    directly when it exits 0 and its stamped FMU meets its case in every corner through fmpy;
+    the target counts only those."""
     posed = [c for c in generated() if well_posed(c)]
     assert len(posed) >= 0.6 * COUNT, "the generator draws mostly well-posed cases"
     verdicts = [verdict(c) for c in posed]
-    passed = [v for v in verdicts if v.passed or (v.relaxed is not None and v.relaxed.passed)]
-    print(f"{len(passed)} of {len(posed)} well-posed generated cases pass (directly or once "
-          f"the named cause is relaxed); not passing: "
-          f"{[v.case.stem for v in verdicts if v not in passed]}")
-    return len(passed), len(posed)
+    direct = [v for v in verdicts if v.passed]
+    relaxed = [v for v in verdicts if not v.passed and v.relaxed is not None and v.relaxed.passed]
+    print(f"{len(direct)} of {len(posed)} well-posed generated cases pass directly, "
+          f"{len(relaxed)} more once the named cause is relaxed "
+          f"({[v.case.stem for v in relaxed]}); not passing: "
+          f"{[v.case.stem for v in verdicts if v not in direct and v not in relaxed]}")
+    return len(direct), len(relaxed), len(posed)
 
 
-# measured on this seed: 21 of 33 when the corpus test was written (issue 15), 30 of 33 once the
-# servo left the surface's ring room below max_rate and heavy 270 V cases got estimated windings
-REGRESSION_FLOOR = 0.9
+# measured on this seed (direct passes): 21 of 33 when the corpus test was written (issue 15),
+# 29 once the servo left the surface's ring room below max_rate and heavy 270 V cases got
+# estimated windings, 31 once the position loop kept its gain margin on the surface mode, 32
+# once a ring-bound slew was tried on stiffer screws (case 26). The one left, case 6 (6.4 kN.m
+# at 76 deg/s in 0.26 s), needs 147 N.m of peak motor torque against the catalogue's largest,
+# 137 N.m: a true catalogue-range exit.
+REGRESSION_FLOOR = 32 / 33
 
 
 def test_the_well_posed_generated_cases_pass_no_less_often_than_measured():
-    passed, posed = pass_rate()
-    assert passed >= REGRESSION_FLOOR * posed
+    direct, _, posed = pass_rate()
+    assert direct >= REGRESSION_FLOOR * posed - 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15 open: 30 of 33 well-posed generated cases pass; "
-                   "three heavy 270 V surfaces (6.4-7.5 kN.m at 62-76 deg/s) stop on the motor: "
-                   "no catalogue torque (a true catalogue-range exit, no case change) or an "
-                   "estimated winding at its peak torque that cannot brake the aiding load; "
-                   "strict, so this test says when the target is reached")
 def test_at_least_95_percent_of_the_well_posed_generated_cases_pass():
-    passed, posed = pass_rate()
-    assert passed >= 0.95 * posed
+    """Issue 15's target, on direct passes only (exit 0, every corner through fmpy)."""
+    direct, _, posed = pass_rate()
+    assert direct >= 0.95 * posed
 
 
 def test_the_named_cases_are_in_the_corpus():

@@ -615,25 +615,50 @@ fn the_slew_leaves_room_for_a_slowly_decaying_ring_under_full_load() {
     }
 }
 
-/// Issue 15: when the slew the ring leaves room for settles too late, the exit is kinematics
-/// with the measured settling, and that cause is true: generated case 26 of seed 15 (2950 N.m,
-/// 27 kg.m2, max_rate 34 deg/s, 0.878 s) rings to 36.4 deg/s with an aiding load at -55 degC;
-/// the slew that keeps max_rate settles in about 0.93 s; with the settling time the remedy
-/// names, the case sizes and passes.
+/// Issue 15: the surface rings on the attachment and the screw in series, so a stiffer screw
+/// leaves a faster slew: generated case 26 of seed 15 (2950 N.m, 27 kg.m2, max_rate 34
+/// deg/s, 0.878 s), whose best candidates ring to about 36 deg/s with an aiding load at -55
+/// degC, sizes and passes on a screw stiffer than any of them. With the catalogue's screws
+/// no stiffer than those, the exit is kinematics with the measured settling, and that cause
+/// is true: with the settling time the remedy names, the case sizes and passes.
 #[test]
-fn a_slew_the_ring_bounds_is_a_true_kinematics_cause() {
+fn a_slew_the_ring_bounds_takes_a_stiffer_screw_or_is_a_true_kinematics_cause() {
     let (c, f) = catalogs();
     let mut req = ema_size::requirements::generate::case(15, 26).requirements;
     req.gear_types = vec![GearType::Spur];
-    let e = sizing::size_in(&req, c, f, Scope::Envelope).expect_err("ring-bound");
+    let problem = sizing::problem(&req, c, f, GearType::Spur).unwrap();
+    let stiffness = |s: &ema_size::catalog::BallScrew| {
+        stamp::screw_stiffness(&sizing::screw::Screw::from_item(s, &problem.geometry, f))
+    };
+    let first: f64 = snap::candidates(&problem, c, GearType::Spur)
+        .iter()
+        .take(sizing::VERIFY_ATTEMPTS)
+        .map(|cand| stamp::screw_stiffness(&cand.screw))
+        .fold(0.0, f64::max);
+    let o = sizing::size_in(&req, c, f, Scope::Envelope).expect("sizes on a stiffer screw");
+    let d = o.chosen();
+    assert!(d.verification.pass, "{:?}", d.verification.failed_checks());
+    assert!(
+        d.params.screw_stiffness > sizing::STIFFER_SCREW_STEP * first,
+        "{} against {first}",
+        d.params.screw_stiffness
+    );
+    // the same case without the stiffer screws
+    let mut soft = c.clone();
+    soft.screws.retain(|s| stiffness(s) <= first);
+    let f_soft = fit::fit(&soft).unwrap();
+    let e = sizing::size_in(&req, &soft, &f_soft, Scope::Envelope).expect_err("ring-bound");
     let SizingError::Infeasible {
-        cause, constraint, ..
+        cause,
+        constraint,
+        detail,
     } = &e
     else {
         panic!("{e:?}")
     };
     assert_eq!(*cause, sizing::Cause::Kinematics, "{e}");
     assert!(constraint.contains("ring"), "{e}");
+    assert!(detail.contains("stiffer screws ring less"), "{e}");
     let relax = sizing::remedy::remedy(&req, &e);
     eprintln!("{e}\nremedy {relax:?}");
     let settling = relax
@@ -644,7 +669,7 @@ fn a_slew_the_ring_bounds_is_a_true_kinematics_cause() {
     assert!(ms * 1e-3 > req.settling_time, "{relax:?}");
     req.stop_time += ms * 1e-3 - req.settling_time;
     req.settling_time = ms * 1e-3;
-    let o = sizing::size_in(&req, c, f, Scope::Envelope).expect("the relaxed case sizes");
+    let o = sizing::size_in(&req, &soft, &f_soft, Scope::Envelope).expect("the relaxed case sizes");
     let v = &o.chosen().verification;
     assert!(v.pass, "{:?}", v.failed_checks());
 }

@@ -320,31 +320,69 @@ fn size_rewound(
         }
         Err(e) => Err(e),
     };
-    // the first candidate whose slew the ring bounds, and whether every one tried was
-    let mut ring_bound = None;
-    let mut all_ring_bound = true;
-    for cand in candidates.iter().take(VERIFY_ATTEMPTS) {
-        let Some(params) = stamped(cand)? else {
-            continue;
-        };
-        match slew_corrected(req, cand, params, scope)? {
-            Slewed::Passed(params, screened) => {
-                let d = design(cand, *params, Some(screened))?;
-                if d.verification.pass {
-                    return Ok(d);
+    // the candidates tried, best first; when the ring bounds the slew of every one, the next
+    // batch is the best with a screw stiffer than any of them by STIFFER_SCREW_STEP (the ring
+    // is that of the surface on the attachment and the screw in series), until none is
+    let mut batch: Vec<snap::Candidate> =
+        candidates.iter().take(VERIFY_ATTEMPTS).cloned().collect();
+    let mut stiffest_tried: Option<(f64, String)> = None;
+    // the ring-bound error of the first batch (its best candidate's: the settling the remedy
+    // names is one a candidate reaches)
+    let mut rang: Option<SizingError> = None;
+    loop {
+        // the first candidate of the batch whose slew the ring bounds, and whether every one
+        // was
+        let mut ring_bound = None;
+        let mut all_ring_bound = true;
+        for cand in &batch {
+            let Some(params) = stamped(cand)? else {
+                continue;
+            };
+            match slew_corrected(req, cand, params, scope)? {
+                Slewed::Passed(params, screened) => {
+                    let d = design(cand, *params, Some(screened))?;
+                    if d.verification.pass {
+                        return Ok(d);
+                    }
+                    all_ring_bound = false;
                 }
-                all_ring_bound = false;
-            }
-            Slewed::Failed => all_ring_bound = false,
-            Slewed::RingBound(e) => {
-                ring_bound.get_or_insert(e);
+                Slewed::Failed => all_ring_bound = false,
+                Slewed::RingBound(e) => {
+                    ring_bound.get_or_insert(e);
+                }
             }
         }
-    }
-    // every candidate tried rings over the slew the settling and the average rate need: the
-    // kinematics with the ring, not a failing design
-    if all_ring_bound && let Some(e) = ring_bound {
-        return Err(e);
+        let Some(e) = ring_bound.filter(|_| all_ring_bound) else {
+            // a batch of stiffer screws that neither passes nor rings: the ring of the batches
+            // before is what stops the case
+            if let Some(e) = rang {
+                return Err(with_stiffest_screw(e, stiffest_tried));
+            }
+            break;
+        };
+        if let Some((k, model)) = batch
+            .iter()
+            .map(|c| {
+                let item = c.screw.item.as_ref().expect("snapped screw");
+                let name = format!("{} {}", item.maker, item.model);
+                (stamp::screw_stiffness(&c.screw), name)
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+        {
+            stiffest_tried = Some((k, model));
+        }
+        rang.get_or_insert(e);
+        let floor = stiffest_tried.as_ref().map_or(0.0, |s| s.0) * STIFFER_SCREW_STEP;
+        batch = snap::ranked_where(&problem, c, gear_type, VERIFY_ATTEMPTS, &|s| {
+            stamp::screw_stiffness(s) > floor
+        });
+        if batch.is_empty() {
+            // every candidate tried rings over the slew the settling and the average rate
+            // need, up to the stiffest screw that carries the load: the kinematics with the
+            // ring, not a failing design
+            let e = rang.expect("set by this batch or one before");
+            return Err(with_stiffest_screw(e, stiffest_tried));
+        }
     }
     // none verified: report the best candidate that has a servo and that the FMU accepts,
     // with its failed checks
@@ -354,6 +392,35 @@ fn size_rewound(
         }
     }
     Err(passed_over.expect("every candidate passed over"))
+}
+
+/// Each batch of candidates tried when the ring bounds the slew of every one of the last has
+/// a screw stiffer than the stiffest of it by at least this factor (the ring's rate amplitude
+/// goes as the stiffness to the power −½: 7 % less per batch). Engineering assumption.
+pub const STIFFER_SCREW_STEP: f64 = 1.15;
+
+/// The ring-bound error `e` with the stiffest screw tried, which rings too.
+fn with_stiffest_screw(e: SizingError, stiffest: Option<(f64, String)>) -> SizingError {
+    match (e, stiffest) {
+        (
+            SizingError::Infeasible {
+                cause,
+                constraint,
+                detail,
+            },
+            Some((k, model)),
+        ) => SizingError::Infeasible {
+            cause,
+            constraint,
+            detail: format!(
+                "{detail}; stiffer screws ring less, and the stiffest tried, {model} ({:.0} \
+                 N/um per flank), still rings over: no catalogue screw that carries the load \
+                 is stiffer by {STIFFER_SCREW_STEP}x",
+                k * 1e-6
+            ),
+        },
+        (e, _) => e,
+    }
 }
 
 /// What the large steps of a stamped candidate gave ([`slew_corrected`]).

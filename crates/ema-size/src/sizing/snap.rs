@@ -63,7 +63,19 @@ pub fn candidates(p: &Problem, c: &Catalogs, gear_type: GearType) -> Vec<Candida
 /// Feasible real combinations, best objective first (at most `keep`; `usize::MAX` for all).
 /// The motors are those of the problem's bus ([`Problem::motors`]).
 pub fn ranked(p: &Problem, c: &Catalogs, gear_type: GearType, keep: usize) -> Vec<Candidate> {
-    search(p, c, gear_type, keep, &p.motors, None).found
+    search(p, c, gear_type, keep, &p.motors, None, &|_| true).found
+}
+
+/// [`ranked`] over the screws `screw_kept` keeps (the sizing asks for stiffer ones when the
+/// surface's ring on the screw bounds the slew).
+pub fn ranked_where(
+    p: &Problem,
+    c: &Catalogs,
+    gear_type: GearType,
+    keep: usize,
+    screw_kept: &dyn Fn(&Screw) -> bool,
+) -> Vec<Candidate> {
+    search(p, c, gear_type, keep, &p.motors, None, screw_kept).found
 }
 
 /// The real items a search combines: the screws and gear pairs that pass the one-item
@@ -81,6 +93,7 @@ impl Items {
         c: &Catalogs,
         gear_type: GearType,
         motors: &[crate::catalog::Motor],
+        screw_kept: &dyn Fn(&Screw) -> bool,
     ) -> Items {
         let peak_force = STEP_LOAD_AMPLIFICATION * p.geometry.rod_force;
         let screws = c
@@ -88,6 +101,7 @@ impl Items {
             .iter()
             .filter(|s| s.preloaded && s.static_load >= peak_force)
             .map(|s| Screw::from_item(s, &p.geometry, p.fits))
+            .filter(|s| screw_kept(s))
             .collect();
         let gears = c
             .gears
@@ -130,8 +144,9 @@ struct Search {
     items: Items,
 }
 
-/// The exhaustive search of [`ranked`] over `motors`; a constraint named `ignore` does not
-/// count for feasibility (the bus diagnosis of [`infeasible`] ignores the electrical one).
+/// The exhaustive search of [`ranked`] over `motors` and the screws `screw_kept` keeps; a
+/// constraint named `ignore` does not count for feasibility (the bus diagnosis of
+/// [`infeasible`] ignores the electrical one).
 fn search(
     p: &Problem,
     c: &Catalogs,
@@ -139,8 +154,9 @@ fn search(
     keep: usize,
     motors: &[crate::catalog::Motor],
     ignore: Option<&str>,
+    screw_kept: &dyn Fn(&Screw) -> bool,
 ) -> Search {
-    let items = Items::new(p, c, gear_type, motors);
+    let items = Items::new(p, c, gear_type, motors, screw_kept);
     let Items {
         screws,
         gears,
@@ -272,7 +288,9 @@ pub fn infeasible(p: &Problem, c: &Catalogs, gear_type: GearType, scope: Scope) 
             4
         ),
     );
-    let relaxed = search(p, c, gear_type, 1, &c.motors, Some(BUS_CONSTRAINT));
+    let relaxed = search(p, c, gear_type, 1, &c.motors, Some(BUS_CONSTRAINT), &|_| {
+        true
+    });
     if let Some(best) = relaxed.found.first() {
         let m = best.motor.item.as_ref().expect("a real motor");
         let rated = m
@@ -333,7 +351,7 @@ pub fn infeasible(p: &Problem, c: &Catalogs, gear_type: GearType, scope: Scope) 
             ),
         );
     }
-    let closest = search(p, c, gear_type, 1, &p.motors, None).closest;
+    let closest = search(p, c, gear_type, 1, &p.motors, None, &|_| true).closest;
     match closest {
         Some(cand) => {
             let k = cand.assessment.binding();

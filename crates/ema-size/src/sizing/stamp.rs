@@ -10,6 +10,7 @@
 
 use super::SizingError;
 use super::brake::KINETIC_RATIO;
+use super::screw::Screw;
 use super::snap::Candidate;
 use crate::requirements::Requirements;
 use ema::model::EmaModel;
@@ -66,6 +67,14 @@ pub const MOTOR_VISCOUS_PER_STALL_TORQUE: f64 = 0.0025 / 200.0;
 /// Engineering assumption (baseline): rod-seal Coulomb friction 100 N on the 32 mm screw of the
 /// baseline, growing with the seal's circumference (∝ the screw diameter): N per m of diameter.
 pub const SEAL_FRICTION_PER_DIAMETER: f64 = 100.0 / 0.032;
+
+/// N/m, the screw's stiffness per flank as stamped (`screw_stiffness`): half the pre-loaded
+/// nut rigidity, in series with the shaft in tension/compression over the stroke (E·A/L) and
+/// the support bearing.
+pub fn screw_stiffness(screw: &Screw) -> f64 {
+    let shaft_axial = YOUNG_MODULUS * PI * screw.diameter.powi(2) / 4.0 / screw.shaft_length;
+    series(&[0.5 * screw.rigidity, shaft_axial, SCREW_BEARING_STIFFNESS])
+}
 
 fn series(ks: &[f64]) -> f64 {
     1.0 / ks.iter().map(|k| 1.0 / k).sum::<f64>()
@@ -176,8 +185,7 @@ pub fn design_parameters(req: &Requirements, c: &Candidate) -> Result<Parameters
     p.screw_lead = screw.lead;
     p.screw_efficiency = screw.efficiency;
     p.screw_shaft_length = screw.shaft_length;
-    let shaft_axial = YOUNG_MODULUS * PI * screw.diameter.powi(2) / 4.0 / screw.shaft_length;
-    p.screw_stiffness = series(&[0.5 * screw.rigidity, shaft_axial, SCREW_BEARING_STIFFNESS]);
+    p.screw_stiffness = screw_stiffness(screw);
     p.rod_mass = screw.nut_mass + super::assess::ROD_MASS;
     p.screw_damping = 2.0 * DAMPING_RATIO * (p.screw_stiffness * p.rod_mass).sqrt();
     p.screw_backlash = -2.0 * PRELOAD_FRACTION * screw.dynamic_load / p.screw_stiffness;
