@@ -51,6 +51,8 @@ overshoot = "10 %"
 limit_cycle = "0.02 deg"
 resonance_peak = "2 dB"
 frequency_amplitude = "1 deg"
+[control]
+feedback = "rod"
 "#;
 
 /// BASE with line `line` (1-based) replaced by `text` (which may hold several lines).
