@@ -475,9 +475,9 @@ fn init(class: InitClass, out: Option<PathBuf>) -> Result<(), Error> {
     }
     std::fs::write(&path, template::init(class)).map_err(IoError::at(&path))?;
     println!(
-        "wrote {} (a {} case template: replace the example values with your programme's)",
+        "wrote {} ({} case template: replace the example values with your programme's)",
         path.display(),
-        class.name()
+        class.with_article()
     );
     Ok(())
 }

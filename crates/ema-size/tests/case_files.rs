@@ -9,6 +9,8 @@ use ema_size::requirements::template::{self, SurfaceClass};
 use ema_size::requirements::{self, Feedback, Requirements};
 use std::path::{Path, PathBuf};
 
+mod common;
+
 fn cases_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases")
 }
@@ -374,4 +376,21 @@ fn the_init_and_cases_commands_write_files_that_load() {
     );
     assert!(shown.contains("[generated] seed 5 index 0"), "{shown}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// docs/case-file.md is the reference generated from the schema's keys and the defaults, and
+/// names every key and every optional section's default.
+#[test]
+fn the_case_file_reference_in_docs_is_current_and_complete() {
+    let text = template::reference();
+    for (_, key, _) in template::KEYS {
+        assert!(text.contains(&format!("| `{key}` |")), "{key}");
+    }
+    // the defaults are the code's: the 270 V and 28 V bus ranges, the rod sensor
+    assert!(
+        text.contains("`\"250 V\"` on a 270 V bus, `\"22 V\"` on 28 V"),
+        "{text}"
+    );
+    assert!(text.contains("| `feedback` |") && text.contains("`\"rod\"`"));
+    common::generated_document_is_current("docs/case-file.md", &text);
 }

@@ -442,3 +442,20 @@ fn export_writes_the_baseline_ssp_on_request_and_refuses_a_wrong_extension() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("expected a path ending in .ssp"));
 }
+
+/// docs/fmu-variables.md is generated from the variable table of modelDescription/EMA.xml and
+/// lists every variable once.
+#[test]
+fn the_fmu_variable_reference_in_docs_is_current_and_complete() {
+    let text = ema_size::exchange::docs::variables_markdown();
+    for v in ema::model::variables::VARIABLES {
+        assert_eq!(
+            text.matches(&format!("| `{}` | {} |", v.name, v.vr))
+                .count(),
+            1,
+            "{}",
+            v.name
+        );
+    }
+    common::generated_document_is_current("docs/fmu-variables.md", &text);
+}

@@ -47,3 +47,21 @@ pub fn catalogs() -> &'static (Catalogs, fit::Fits) {
         (c, f)
     })
 }
+
+/// A generated document checked in at `path` (relative to the repository) must equal
+/// `generated`; with `EMA_BLESS=1` in the environment it is rewritten instead.
+pub fn generated_document_is_current(path: &str, generated: &str) {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path);
+    if std::env::var_os("EMA_BLESS").is_some_and(|v| v == "1") {
+        std::fs::write(&file, generated).unwrap();
+        return;
+    }
+    let checked_in = std::fs::read_to_string(&file).unwrap_or_default();
+    assert!(
+        checked_in == generated,
+        "{path} is not what its generator writes now: rewrite it with \
+         `EMA_BLESS=1 cargo test --release -p ema-size --test <this test>` and commit it"
+    );
+}

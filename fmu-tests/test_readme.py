@@ -1,0 +1,48 @@
+"""The README's quick start runs as written: its shell block (write a case with `ema-size init`,
+size it, simulate the stamped FMU) and then its Python block (the FMU through fmpy), in a fresh
+folder. The build and the editor lines are the reader's; `ema-size` is the built binary."""
+from __future__ import annotations
+
+import re
+import shlex
+import subprocess
+import sys
+
+from conftest import REPO, ema_size_exe
+
+README = REPO / "README.md"
+
+
+def quick_start() -> tuple[list[str], str]:
+    """The Quick start section's shell commands (comments stripped) and its Python block."""
+    text = README.read_text()
+    section = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    shell = re.search(r"```sh\n(.*?)```", section, re.S).group(1)
+    python = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    commands = [line.split("#", 1)[0].strip() for line in shell.splitlines()]
+    return [c for c in commands if c], python
+
+
+def test_the_quick_start_writes_sizes_simulates_and_loads_in_fmpy(tmp_path):
+    commands, python = quick_start()
+    ran = []
+    for command in commands:
+        words = shlex.split(command)
+        if words[0] in ("cargo", "alias") or words[0].startswith("$EDITOR"):
+            continue  # the reader builds and edits; the test uses the built binary as it is
+        if words[0] == "less":
+            assert (tmp_path / words[1]).is_file(), f"{command}: no {words[1]}"
+            ran.append(command)
+            continue
+        assert words[0] == "ema-size", f"a quick-start command this test does not know: {command}"
+        done = subprocess.run([str(ema_size_exe()), *words[1:]], cwd=tmp_path,
+                              capture_output=True, text=True)
+        assert done.returncode == 0, f"{command}\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}"
+        ran.append(command)
+    assert [c.split()[1] for c in ran if c.startswith("ema-size")] == ["init", "size", "simulate"]
+    done = subprocess.run([sys.executable, "-c", python], cwd=tmp_path, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    # the aileron template's 20 deg step, held at 1 s within its 1 % steady-state error
+    deflection = float(re.search(r"deflection at 1 s: ([-\d.]+) deg", done.stdout).group(1))
+    assert abs(deflection - 20.0) < 0.2, done.stdout
