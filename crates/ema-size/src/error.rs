@@ -28,7 +28,6 @@ pub use crate::workbench::shard::ShardError;
 pub use crate::workbench::sweep::SweepError;
 pub use crate::workbench::target::TargetError;
 pub use crate::workbench::{OptionError, SignalError};
-use std::path::{Path, PathBuf};
 
 /// Success.
 pub const EXIT_OK: u8 = 0;
@@ -66,24 +65,8 @@ macro_rules! message_error {
 }
 pub(crate) use message_error;
 
-/// A file that cannot be read or written.
-#[derive(Debug, thiserror::Error)]
-#[error("{}: {source}", path.display())]
-pub struct IoError {
-    pub path: PathBuf,
-    #[source]
-    pub source: std::io::Error,
-}
-
-impl IoError {
-    /// For `map_err`: the error of an operation on `path`.
-    pub fn at(path: &Path) -> impl Fn(std::io::Error) -> IoError + Copy + '_ {
-        move |source| IoError {
-            path: path.to_path_buf(),
-            source,
-        }
-    }
-}
+/// A file that cannot be read or written (the foundation's, `ema_base::IoError`).
+pub use ema_base::IoError;
 
 /// A simulation of the model that could not complete: the model's own message (the FMU
 /// contract's text, as an importer would log it).

@@ -13,14 +13,18 @@
 //! - [`compare`]: a result against a stored reference, by the tube method of csv-compare.
 //! - [`error`]: the errors of every layer and the exit code of each.
 
+/// Quantities with units: crate `ema-base`.
+pub use ema_base::units;
+/// Case files: crate `ema-case`.
+pub use ema_case as requirements;
+/// The catalogues and their fits: crate `ema-catalog`.
+pub use ema_catalog as catalog;
+
 pub mod analysis;
-pub mod catalog;
 pub mod compare;
 pub mod error;
 pub mod exchange;
 pub mod fmu_package;
 pub mod report;
-pub mod requirements;
 pub mod sizing;
-pub mod units;
 pub mod workbench;

@@ -21,7 +21,8 @@
 //! The writer reads only [`crate::sizing::outcome`]; it does not simulate.
 
 pub mod chart;
-pub mod format;
+/// Number and unit formatting: the foundation's (`ema_base::format`).
+pub use ema_base::format;
 pub mod json;
 pub mod markdown;
 pub mod pareto;

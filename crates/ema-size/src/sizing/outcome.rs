@@ -11,7 +11,6 @@ use crate::requirements::Requirements;
 use ema::model::variables::Parameters;
 use serde::{Deserialize, Deserializer, Serialize};
 use std::fmt;
-use std::str::FromStr;
 
 /// A number of report.json that may be non-finite: serde_json writes NaN and ±∞ as `null`,
 /// and this reads `null` back as NaN (not a finite number) instead of failing.
@@ -50,50 +49,7 @@ impl fmt::Display for ComponentKind {
     }
 }
 
-/// How a value must compare with its limit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Relation {
-    /// value ≤ limit.
-    #[serde(rename = "<=")]
-    AtMost,
-    /// value < limit.
-    #[serde(rename = "<")]
-    Below,
-    /// value ≥ limit.
-    #[serde(rename = ">=")]
-    AtLeast,
-}
-
-impl Relation {
-    pub const ALL: [Relation; 3] = [Relation::AtMost, Relation::Below, Relation::AtLeast];
-
-    /// "<=", "<", ">=" (as in report.json).
-    pub fn symbol(self) -> &'static str {
-        match self {
-            Relation::AtMost => "<=",
-            Relation::Below => "<",
-            Relation::AtLeast => ">=",
-        }
-    }
-}
-
-impl fmt::Display for Relation {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.symbol())
-    }
-}
-
-impl FromStr for Relation {
-    type Err = String;
-
-    /// "<=", "<" or ">=".
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Relation::ALL
-            .into_iter()
-            .find(|r| r.symbol() == s)
-            .ok_or_else(|| format!("expected a relation <=, < or >=, found {s:?}"))
-    }
-}
+pub use ema_base::format::Relation;
 
 /// A whole sizing run: every gear type of `case.gear_types` is either in `alternatives` (sized)
 /// or in `not_sized` (with why); none is dropped ([`SizingOutcome::verdicts`]).

@@ -1,12 +1,12 @@
-//! From the typed case file to [`Requirements`] in SI: each value through [`crate::units`],
-//! then the checks between values (module doc of [`crate::requirements`]); and back, a case
+//! From the typed case file to [`Requirements`] in SI: each value through [`ema_base::units`],
+//! then the checks between values (module doc of the crate); and back, a case
 //! as a case file in SI units ([`to_toml`]).
 
 use super::document::{Document, InputError};
 use super::schema::{CaseFile, Dim, Entry, GearList, Q, Raw, Text};
 use super::{Feedback, Requirements};
-use crate::catalog::GearType;
-use crate::units::{self, Bare, UnitError};
+use ema_base::units::{self, Bare, UnitError};
+use ema_catalog::GearType;
 use std::f64::consts::PI;
 
 impl<D: Dim> Q<D> {
@@ -237,7 +237,7 @@ pub(super) fn known(values: &[f64]) -> bool {
     values.iter().all(|v| !v.is_nan())
 }
 
-/// The checks between values (module doc of [`crate::requirements`]), on the converted
+/// The checks between values (module doc of the crate), on the converted
 /// requirements `r` of case file `c`; each error, naming the key of `c` at fault, is recorded
 /// in `doc`. A check that needs a value which did not convert (NaN) or failed a check it
 /// builds on is skipped: one mistake gives one message.
@@ -486,7 +486,7 @@ fn valid_gears() -> String {
         .join(", ")
 }
 
-/// `r` as a case file in SI units (see [`crate::requirements::to_toml`]).
+/// `r` as a case file in SI units (see [`crate::to_toml`]).
 pub(super) fn to_toml(r: &Requirements, header: &str) -> String {
     // `{:?}` is the shortest decimal text that reads back to the same f64
     let si = |x: f64, unit: &str| format!("\"{x:?} {unit}\"");

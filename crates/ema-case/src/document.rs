@@ -21,7 +21,7 @@ pub struct InputError {
     pub key: String,
     pub message: String,
     /// The file's other errors found in the same run, in the order found (see
-    /// [`crate::requirements::parse`]); each is shown on its own line. Boxed: the error
+    /// [`crate::parse`]); each is shown on its own line. Boxed: the error
     /// stays small on the happy path.
     pub further: Box<Vec<InputError>>,
 }

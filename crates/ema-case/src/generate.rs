@@ -38,7 +38,7 @@ use super::class::{self, Criterion, Generated, Installation};
 use super::envelope::{Envelope, SmallSignal};
 use super::template::{case_file, perpendicular_at_mid_travel};
 use super::{Feedback, InputError, Requirements};
-use crate::catalog::GearType;
+use ema_catalog::GearType;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
 use rand_distr::{Distribution, Uniform};
@@ -91,7 +91,7 @@ impl Draw {
 
 /// Rounds to 3 significant digits (the drawn values read like a designer's).
 fn round3(x: f64) -> f64 {
-    crate::report::format::sig_trim(x, 3).parse().unwrap_or(x)
+    ema_base::format::sig_trim(x, 3).parse().unwrap_or(x)
 }
 
 /// Case `index` of the draw of seed `seed` (module docs).
@@ -124,12 +124,12 @@ pub fn cases(seed: u64, count: u64) -> Vec<GeneratedCase> {
 ///
 /// # Errors
 /// An I/O error naming the path.
-pub fn write(dir: &Path, seed: u64, count: u64) -> Result<Vec<PathBuf>, crate::error::IoError> {
-    std::fs::create_dir_all(dir).map_err(crate::error::IoError::at(dir))?;
+pub fn write(dir: &Path, seed: u64, count: u64) -> Result<Vec<PathBuf>, ema_base::IoError> {
+    std::fs::create_dir_all(dir).map_err(ema_base::IoError::at(dir))?;
     let mut out = Vec::new();
     for c in cases(seed, count) {
         let path = dir.join(c.file_name());
-        std::fs::write(&path, &c.text).map_err(crate::error::IoError::at(&path))?;
+        std::fs::write(&path, &c.text).map_err(ema_base::IoError::at(&path))?;
         out.push(path);
     }
     Ok(out)
@@ -245,7 +245,7 @@ fn attempt(
     req.description = format!(
         "Random case {index} of seed {seed} (ema-size cases random): {} N.m, {shape} travel \
          {lo} ... {hi} deg, {} V DC",
-        crate::report::format::sig_trim(m, 3),
+        ema_base::format::sig_trim(m, 3),
         voltage
     );
     let generated = Generated {
@@ -283,7 +283,7 @@ fn file_text(r: &Requirements, g: &Generated) -> String {
     let header = format!(
         "Random case {} of seed {} drawn by `ema-size cases random` from the class of\n\
          ema-brief §7; every value is drawn from that class's ranges (the module doc of\n\
-         crates/ema-size/src/requirements/generate.rs says how): an engineering assumption,\n\
+         crates/ema-case/src/generate.rs says how): an engineering assumption,\n\
          not a programme's data.\n\n\
          Installation ({verdict}):\n{}.",
         g.index,
@@ -293,11 +293,8 @@ fn file_text(r: &Requirements, g: &Generated) -> String {
     let note = |key: &str| match key {
         "settling_time" => format!(
             "drawn between the kinematic floor {} ms (step / max_rate + {} %) and twice it",
-            crate::report::format::sig_trim(
-                1e3 * class::settling_floor(r.step_command, r.max_rate),
-                4
-            ),
-            crate::report::format::sig_trim(100.0 * class::ACCELERATION_ALLOWANCE, 3)
+            ema_base::format::sig_trim(1e3 * class::settling_floor(r.step_command, r.max_rate), 4),
+            ema_base::format::sig_trim(100.0 * class::ACCELERATION_ALLOWANCE, 3)
         ),
         "attachment_stiffness" => {
             let bounds: Vec<String> = Criterion::ALL
@@ -306,7 +303,7 @@ fn file_text(r: &Requirements, g: &Generated) -> String {
                     format!(
                         "{} {} N/um",
                         c.name(),
-                        crate::report::format::sig_trim(
+                        ema_base::format::sig_trim(
                             1e-6 * i.stiffness_bound(*c, r.attachment_stiffness),
                             3
                         )

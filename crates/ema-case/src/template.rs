@@ -8,8 +8,8 @@
 
 use super::envelope::{DEFAULT_NOTE, Direction, Envelope, SmallSignal};
 use super::{Feedback, Requirements};
-use crate::catalog::GearType;
-use crate::report::format::sig_trim;
+use ema_base::format::sig_trim;
+use ema_catalog::GearType;
 
 /// The surface classes `ema-size init --class` knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -521,7 +521,7 @@ pub fn init(class: SurfaceClass) -> String {
          A requirements file for `ema-size size`. Every quantity is a string \"<number> <unit>\" so\n\
          the unit is visible and a wrong one is refused; fractions and weights may be plain\n\
          numbers. Every key below is described by its unit and meaning. Units: the module doc of\n\
-         crates/ema-size/src/units.rs.\n\n\
+         crates/ema-base/src/units.rs.\n\n\
          The values are typical of the class, not of any aircraft: each is an example value /\n\
          engineering assumption: replace it with your programme's. `ema-size size --nominal`\n\
          needs no [envelope] or [small_signal]; without them the sizing uses the {DEFAULT_NOTE}:\n\
@@ -583,7 +583,7 @@ pub fn reference() -> String {
          `\"<number> <unit>\"`, so the unit is visible and a wrong one is refused (`\"3050 N.m\"`, \
          `\"850 ms\"`, `\"40 deg/s\"`, `\"-55 degC\"`); fractions and weights may be plain numbers. \
          Every accepted unit and how it converts: the module doc of \
-         `crates/ema-size/src/units.rs`. Every error of a file is reported in one run, each with \
+         `crates/ema-base/src/units.rs`. Every error of a file is reported in one run, each with \
          the file, line, key and what was expected, and a misspelt key gets a \"did you mean\". \
          `ema-size init --class aileron|rudder|elevator|spoiler|tab` writes a commented \
          template with values typical of the class; `cases/` holds the corpus.\n\n\

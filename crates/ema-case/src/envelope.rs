@@ -103,7 +103,7 @@ impl Condition {
         } else {
             format!(
                 "{} % load {}",
-                crate::report::format::sig_trim(100.0 * self.load_fraction.abs(), 4),
+                ema_base::format::sig_trim(100.0 * self.load_fraction.abs(), 4),
                 if self.load_fraction > 0.0 {
                     "opposing"
                 } else {
@@ -113,8 +113,8 @@ impl Condition {
         };
         format!(
             "{} °C, {} V, {load}",
-            crate::report::format::sig_trim(self.temperature - 273.15, 5),
-            crate::report::format::sig_trim(self.voltage, 5)
+            ema_base::format::sig_trim(self.temperature - 273.15, 5),
+            ema_base::format::sig_trim(self.voltage, 5)
         )
     }
 }

@@ -11,6 +11,10 @@
 //! [`Catalogs::embedded`] uses the copies built into the binary, so the tool runs from
 //! any folder; [`Catalogs::from_dir`] reads the same four files from a folder.
 //!
+//! Layer: `ema-catalog` uses `ema-base` (units, formatting) and the CSV and linear-algebra
+//! crates. It must not know case files, sizing, the model or the FMI: the sizing reads the
+//! catalogues, never the other way round.
+//!
 //! # What a row needs, and what happens otherwise
 //!
 //! - A **blank** cell means "not given in the source, or doubtful" (catalogue README).

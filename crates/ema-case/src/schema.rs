@@ -3,14 +3,14 @@
 //! reads as [`Raw::Missing`]). A field's type says what
 //! the key holds: [`Q`] a quantity of a [`Dimension`] (`Q<Angle>`), [`Text`] a string,
 //! [`GearList`] an array of gear-type names. Every value keeps its span in the file
-//! (`toml::Spanned`), so a message can name the line; [`crate::requirements`]'s conversion
-//! reads the values by field name and converts them through [`crate::units`].
+//! (`toml::Spanned`), so a message can name the line; the crate's conversion
+//! reads the values by field name and converts them through [`ema_base::units`].
 //!
 //! [`Entry::keys`] lists each table's keys, in declaration order, with what each expects:
 //! the structure check (`document.rs`) uses it to name the valid keys and where a misplaced
 //! key belongs, so the struct definitions below are the only list of keys.
 
-use crate::units::Dimension;
+use ema_base::units::Dimension;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use std::fmt;
@@ -298,7 +298,7 @@ impl Entry for GearList {
     fn expected() -> String {
         format!(
             "an array of gear types ({}), e.g. [\"spur\", \"helical\"]",
-            crate::catalog::GearType::ALL
+            ema_catalog::GearType::ALL
                 .iter()
                 .map(|g| g.name())
                 .collect::<Vec<_>>()

@@ -31,7 +31,7 @@
 //!   voltage is not printed gets none (no reference voltage).
 //! - **Second pass.** When no design on the real windings (and the estimates above) reaches
 //!   the speed it needs on the bus (the sizing's constraint "peak motor speed" binds: a
-//!   [`crate::sizing::Cause::Bus`] or catalogue-range exit), the sizing tries again with an
+//!   `ema_size::sizing::Cause::Bus` or catalogue-range exit), the sizing tries again with an
 //!   estimated winding for every frame all of whose windings are rated above the bus
 //!   ([`Rewinding::EveryFrameAbove`]): a frame the catalogue lists only for a 679 V DC link
 //!   runs at 37 % of its speed on 250 V, while its maker winds frames for lower networks too.
@@ -75,7 +75,7 @@ pub fn same_frame(a: &Motor, b: &Motor) -> bool {
 
 /// `m` rewound with turns ratio `n` for a bus of `bus_voltage` V (the law of the module docs).
 pub fn rewound(m: &Motor, n: f64, bus_voltage: f64) -> Motor {
-    let short = |x: f64| crate::report::format::sig_trim(x, 3);
+    let short = |x: f64| ema_base::format::sig_trim(x, 3);
     Motor {
         model: format!(
             "{} (winding estimated for {} V: K_T x{})",

@@ -28,10 +28,10 @@ pub(super) fn embedded() -> Result<Catalogs, CatalogError> {
         text: Cow::Borrowed(text),
     };
     build(
-        file(MOTORS, include_str!("../../../../catalogs/motors.csv")),
-        file(SCREWS, include_str!("../../../../catalogs/ballscrews.csv")),
-        file(BRAKES, include_str!("../../../../catalogs/brakes.csv")),
-        file(GEARS, include_str!("../../../../catalogs/gears.csv")),
+        file(MOTORS, include_str!("../../../catalogs/motors.csv")),
+        file(SCREWS, include_str!("../../../catalogs/ballscrews.csv")),
+        file(BRAKES, include_str!("../../../catalogs/brakes.csv")),
+        file(GEARS, include_str!("../../../catalogs/gears.csv")),
     )
 }
 

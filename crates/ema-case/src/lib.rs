@@ -1,5 +1,9 @@
 //! Requirements files: the case a sizing run answers (ema-brief §5, §6).
 //!
+//! Layer: `ema-case` uses `ema-base` (units, formatting, `IoError`) and `ema-catalog` (the gear
+//! types a case may ask for), TOML and the generator's random numbers. It must not know the
+//! sizing, the model, reports or the FMI; `ema-size` re-exports it as `ema_size::requirements`.
+//!
 //! A requirements file is TOML. Every physical quantity is written as a string holding a
 //! number and its unit, `"3050 N.m"`, so a reader sees the unit and a wrong one is caught;
 //! [`parse`] converts everything to SI. Fractions may also be plain numbers (`0.1` or
@@ -56,7 +60,7 @@
 //! # Units
 //!
 //! The accepted units of each dimension, their spellings and how they convert are those of
-//! [`crate::units`], the one reader of quantities in `ema-size`: a case file, a command-line
+//! [`ema_base::units`], the one reader of quantities in `ema-size`: a case file, a command-line
 //! option, a signal spec and a sweep range read the same string as the same value.
 //!
 //! # Errors
@@ -89,7 +93,7 @@
 //! - `document.rs`: the parsed TOML document (`toml::de::DeTable`, whose keys and values carry
 //!   their spans), the structure check against the schema's key lists (unknown and missing
 //!   keys, with hints), the collection of every error of the file and [`InputError`].
-//! - `convert.rs`: each value to SI through [`crate::units`], then the checks above.
+//! - `convert.rs`: each value to SI through [`ema_base::units`], then the checks above.
 //! - [`class`]: the ranges of the class of ema-brief §7 and its three installation criteria;
 //!   [`generate`]: random cases of the class (`ema-size cases random`).
 //!
@@ -119,7 +123,7 @@ pub mod tolerances;
 pub use document::InputError;
 pub use envelope::{Bus, Condition, Direction, Envelope, SmallSignal};
 
-use crate::catalog::GearType;
+use ema_catalog::GearType;
 use std::path::Path;
 
 /// The requirements of one sizing case, in SI units.
@@ -205,7 +209,7 @@ impl Feedback {
 }
 
 /// The rudder case of ema-brief §6, embedded in the binary.
-pub const RUDDER_TOML: &str = include_str!("../../../../cases/rudder.toml");
+pub const RUDDER_TOML: &str = include_str!("../../../cases/rudder.toml");
 
 /// The rudder case of ema-brief §6 ([`RUDDER_TOML`]).
 ///

@@ -1,8 +1,8 @@
 //! Quantities as people write them: a number and its unit, `"3050 N.m"`, `30°`, `-55degC`.
 //! Every quantity `ema-size` reads goes through [`parse`]: case files
-//! ([`crate::requirements`]), the command-line options of `simulate` (`--temperature`,
+//! (`ema_case`), the command-line options of `simulate` (`--temperature`,
 //! `--voltage`, `--stop-time`), the signal specs of `--command`/`--load` and their CSV
-//! profiles ([`crate::workbench::signals`]), the sweep ranges ([`crate::workbench::sweep`])
+//! profiles (`ema_size::workbench::signals`), the sweep ranges (`ema_size::workbench::sweep`)
 //! and `freq --amplitude`/`--frequencies`. So one string means one value everywhere.
 //!
 //! # Accepted units

@@ -184,7 +184,7 @@ impl Installation {
     /// For people: "static deflection 0.0518° (limit 0.1°), ring 21.3 °/s (limit 26.7 °/s),
     /// mode 410.8 rad/s (limit 200 rad/s)".
     pub fn describe(&self) -> String {
-        let f = |x: f64| crate::report::format::sig_trim(x, 4);
+        let f = |x: f64| ema_base::format::sig_trim(x, 4);
         let sensor = match self.feedback {
             Feedback::Rod => "",
             Feedback::Surface => ", not a criterion: the sensor is on the hinge line",

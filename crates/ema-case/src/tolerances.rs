@@ -3,7 +3,7 @@
 //! when it is given, every key of [`Toleranced`] is required (write `"uniform 0 %"` for a
 //! quantity held at its nominal value).
 //!
-//! Each value is `"<distribution> <fraction>"`, the fraction read by [`crate::units`]
+//! Each value is `"<distribution> <fraction>"`, the fraction read by [`ema_base::units`]
 //! (`"3 %"` or `"0.03"`):
 //! - `normal s`: the relative deviation δ is normal with standard deviation `s`, truncated
 //!   at ±3 s (a drawn value beyond is drawn again: manufacturing screens out the ±3σ
@@ -16,7 +16,7 @@
 
 use super::document::{Document, InputError};
 use super::schema::{Raw, Tol, Tolerances};
-use crate::units::{self, Bare, Dimension};
+use ema_base::units::{self, Bare, Dimension};
 
 /// A toleranced quantity, in the order of the `[tolerances]` keys.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -110,7 +110,7 @@ pub enum Distribution {
 impl Distribution {
     /// "normal 3 %", "uniform 10 %".
     pub fn describe(&self) -> String {
-        let pct = |x: f64| crate::report::format::sig_trim(100.0 * x, 4);
+        let pct = |x: f64| ema_base::format::sig_trim(100.0 * x, 4);
         match self {
             Distribution::Normal { sd } => format!("normal {} %", pct(*sd)),
             Distribution::Uniform { half_width } => format!("uniform {} %", pct(*half_width)),
@@ -179,7 +179,7 @@ impl Tol {
 
 impl Distribution {
     /// Reads `"normal <fraction>"` or `"uniform <fraction>"` (module docs), the fraction by
-    /// [`crate::units`]; the message says what was expected.
+    /// [`ema_base::units`]; the message says what was expected.
     pub fn parse(text: &str) -> Result<Distribution, String> {
         let expected = <Tol as super::schema::Entry>::expected;
         let t = text.trim();
@@ -204,7 +204,7 @@ impl Distribution {
             return Err(format!(
                 "{text:?}: the {what} must be at least 0 and below {} % (so the scaled \
                  quantity stays positive)",
-                crate::report::format::sig_trim(100.0 * limit, 4)
+                ema_base::format::sig_trim(100.0 * limit, 4)
             ));
         }
         Ok(d)

@@ -2,7 +2,9 @@
 //! figures, percentages, and the conversion of SI values to the units an engineer reads
 //! (degrees for angles and rates, kN, mm, %).
 
-use crate::sizing::outcome::Relation;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
 
 /// `x` with `n` significant figures (n ≥ 1); scientific notation below 1e-3 and from 1e6 on.
 /// `∞`/`−∞` for infinities, `n/a` for NaN.
@@ -194,6 +196,51 @@ fn percent_decode(s: &str) -> String {
 /// Text safe inside a Markdown table cell: pipes escaped, line breaks flattened.
 pub fn cell(s: &str) -> String {
     s.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// How a value must compare with its limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Relation {
+    /// value ≤ limit.
+    #[serde(rename = "<=")]
+    AtMost,
+    /// value < limit.
+    #[serde(rename = "<")]
+    Below,
+    /// value ≥ limit.
+    #[serde(rename = ">=")]
+    AtLeast,
+}
+
+impl Relation {
+    pub const ALL: [Relation; 3] = [Relation::AtMost, Relation::Below, Relation::AtLeast];
+
+    /// "<=", "<", ">=" (as in report.json).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Relation::AtMost => "<=",
+            Relation::Below => "<",
+            Relation::AtLeast => ">=",
+        }
+    }
+}
+
+impl fmt::Display for Relation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.symbol())
+    }
+}
+
+impl FromStr for Relation {
+    type Err = String;
+
+    /// "<=", "<" or ">=".
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Relation::ALL
+            .into_iter()
+            .find(|r| r.symbol() == s)
+            .ok_or_else(|| format!("expected a relation <=, < or >=, found {s:?}"))
+    }
 }
 
 #[cfg(test)]
