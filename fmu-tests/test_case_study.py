@@ -105,7 +105,7 @@ def test_fmu_equals_the_recorded_reference_trajectory(case_run):
     """The exported FMU, run by fmpy, follows the trajectory recorded in
     tests/reference/rudder_case.csv (every output, every 10 ms): theta within 1e-12 rad (found:
     3e-15), every other output within 1e-9 of its largest magnitude. The in-process test
-    (`tests/trajectories.rs`) holds every output to 1e-12 with the exact step sizes; through fmpy
+    (`tests/integration/trajectories.rs`) holds every output to 1e-12 with the exact step sizes; through fmpy
     the communication points are fmpy's own sums of the step, which moves fast variables such as
     the current in the last digits (1e-10 A of 33 A), not the deflection."""
     path = REPO / "tests" / "reference" / "rudder_case.csv"

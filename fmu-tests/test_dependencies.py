@@ -5,7 +5,7 @@ no-back), each input is set to other values without a step and every output read
 its value exactly; every declared dependency shows at some point. The same for the initial
 unknowns and the inputs in Initialization Mode.
 
-(``tests/model_structure.rs`` checks the same in Rust, with the parameters as knowns of the
+(``tests/integration/model_structure.rs`` checks the same in Rust, with the parameters as knowns of the
 initial unknowns too.)
 """
 

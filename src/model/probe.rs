@@ -36,7 +36,7 @@ pub fn points() -> Vec<EmaModel> {
             ..Inputs::default()
         });
         m.initialize(0.0)
-            .expect("the baseline design initialises (tests/trajectories.rs runs it)");
+            .expect("the baseline design initialises (tests/integration/trajectories.rs runs it)");
         let mut steps = 0u32;
         for t in TIMES {
             if t > DRIVE_OFF && m.inputs().drive_enable {
@@ -46,8 +46,9 @@ pub fn points() -> Vec<EmaModel> {
                 });
             }
             while f64::from(steps) * STEP < t - 0.5 * STEP {
-                m.do_step(f64::from(steps) * STEP, STEP)
-                    .expect("the baseline rudder case steps (tests/trajectories.rs runs it)");
+                m.do_step(f64::from(steps) * STEP, STEP).expect(
+                    "the baseline rudder case steps (tests/integration/trajectories.rs runs it)",
+                );
                 steps += 1;
             }
             out.push(m.clone());

@@ -8,7 +8,7 @@
 //! hinge-moment step, a break-away and the slew's start ring; J_eq = J1 + J2 (N = N_g/(l/2π)
 //! motor radians per rod metre, b0 = b(0)); the rod x = θ_m/N (on the drive side). Rules, and
 //! the margin each gives on that plant ([`Loops`] computes them; the unit tests check them
-//! there, `tests/servo.rs` on the simulated response over the qualification envelope):
+//! there, `tests/integration/servo.rs` on the simulated response over the qualification envelope):
 //! - **current loop**: PI with pole–zero cancellation of the winding, `K_p,i = L·ω_c`,
 //!   `K_i,i = (R_20 + R_cd)·ω_c`, ω_c = min(2π·1 kHz, 2π·f_sw/20); back-EMF feed-forward
 //!   K_T(Θ)·ω; back-calculation gain ω_c. Open loop ω_c/s: phase margin 90°, closed loop
@@ -77,7 +77,7 @@ use std::f64::consts::PI;
 
 /// Torque limit / motor peak torque: the reserve for the current loop's transient beyond a
 /// saturated demand (measured on the rudder baseline over the envelope and in reversals:
-/// at most +0.13 % beyond the limit, at −55 °C; `tests/servo.rs`).
+/// at most +0.13 % beyond the limit, at −55 °C; `tests/integration/servo.rs`).
 pub const TORQUE_LIMIT_FRACTION: f64 = 0.995;
 /// Current-loop crossover / speed-loop crossover.
 pub const SPEED_SEPARATION: f64 = 10.0;

@@ -3,8 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-mod common;
-use common::ema_size;
+use crate::common::ema_size;
 
 fn ok(args: &[&str]) -> String {
     let o = ema_size(args);

@@ -6,8 +6,7 @@ use ema_size::requirements;
 use ema_size::sizing::{self, SizingError, outcome::VerificationError};
 use ema_size::workbench::sweep::{self, LOAD_FRACTION, TEMPERATURE, VOLTAGE};
 
-mod common;
-use common::catalogs;
+use crate::common::catalogs;
 
 fn case(name: &str) -> requirements::Requirements {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -3,8 +3,7 @@
 
 use std::path::Path;
 
-mod common;
-use common::{ema_size, output as out, temp};
+use crate::common::{ema_size, output as out, temp};
 
 /// A damped step response in ema-size's own result.csv layout, `bump` added on [0.4, 0.41] s.
 fn write_run(path: &Path, bump: f64) {

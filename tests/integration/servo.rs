@@ -6,11 +6,9 @@
 //! ≤ +2 dB); and the peak motor torque against the rating in the case and in reversals.
 //! Each run goes through the FMU contract (`FmuModel`), as an importer steps the FMU.
 //!
-//! `cargo test --release -p ema --test servo -- --nocapture` prints the tables.
+//! `cargo test --release -p ema --test integration servo:: -- --nocapture` prints the tables.
 
-mod common;
-
-use common::{Run, simulate};
+use crate::common::{Run, simulate};
 use ema::model::tuning::{self, Loops, Targets};
 use ema::model::variables::{Inputs, Parameters};
 use step_response::{StepFigures, step_figures};

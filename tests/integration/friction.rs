@@ -2,8 +2,7 @@
 //! below it, the Stribeck curve in the apparent efficiency near rest, the grease law in the
 //! cold. Each scenario against its hand calculation from the parameters.
 
-mod common;
-use common::{Hand, deg, simulate};
+use crate::common::{Hand, deg, simulate};
 use ema::model::variables::{Inputs, Parameters};
 
 /// Hinge moment (N·m) at which the released chain, drive off, breaks away: the screw shaft's
@@ -83,7 +82,7 @@ fn the_apparent_efficiency_near_rest_follows_the_stribeck_curve() {
     // the servo drives slow ramps against 3050 N·m; apparent efficiency = load torque at the
     // motor (through the ideal ratios) over the electromagnetic torque, averaged over a window.
     // Hand: screw T_C = μ'·T_L + T_p raised by 1 + (r−1)/(1 + (ω/ω_s)²), then the mesh, the
-    // brake drag and the viscous drags (common::Hand::driving_torque): 0.806 near rest (the
+    // brake drag and the viscous drags (crate::common::Hand::driving_torque): 0.806 near rest (the
     // break-away level), 0.854 at 20 deg/s
     let p = Parameters::default();
     let h = Hand::new(&p);

@@ -10,8 +10,7 @@ use ema_size::sizing::geometry::Geometry;
 use ema_size::sizing::outcome::Scope;
 use ema_size::sizing::{self, Cause, SizingError, snap};
 
-mod common;
-use common::catalogs;
+use crate::common::catalogs;
 
 /// A trim tab on the 28 V bus, in the class of ema-brief §7 and well-posed there: 60 N·m on
 /// a 0.04 m horn (1.5 kN at the rod), 0.1 kg·m², ±20°, 60 °/s; 100 N/µm attachment: static
@@ -20,7 +19,7 @@ use common::catalogs;
 /// 28 V, envelope 22…29 V (MIL-STD-704 normal), −55…+70 °C.
 const TAB_28V: &str = r#"
 name = "tab28"
-description = "Trim tab on a 28 V DC bus (test case of tests/bus.rs)"
+description = "Trim tab on a 28 V DC bus (test case of tests/integration/bus.rs)"
 [surface]
 deflection_min = "-20 deg"
 deflection_max = "20 deg"

@@ -11,8 +11,7 @@ use std::path::{Path, PathBuf};
 
 use std::sync::atomic::AtomicBool;
 
-mod common;
-use common::ema_size;
+use crate::common::ema_size;
 
 fn temp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ema-mc-{}-{name}", std::process::id()));
@@ -276,7 +275,7 @@ fn the_study_finds_what_the_physics_says() {
 
 #[test]
 fn merged_monte_carlo_shards_equal_the_unsharded_study_byte_for_byte() {
-    let fmu = temp("fmu").join("EMA.fmu");
+    let fmu = temp("montecarlo-fmu").join("EMA.fmu");
     assert!(ema_size(&["export", "-o", s(&fmu)]).status.success());
     let mc = |extra: &[&str], out: &Path| {
         let args = [

@@ -1,9 +1,7 @@
 //! `ema-size` as a person runs it: exit codes and messages for good runs, bad input (2) and
 //! infeasible or failing designs (3).
 
-mod common;
-
-use common::{ema_size, exported_fmu, stderr, temp};
+use crate::common::{ema_size, exported_fmu, stderr, temp};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -1,10 +1,8 @@
 //! No hidden behaviour change: the model's trajectories on a set of scenarios equal the ones
 //! recorded in `tests/reference/` (every output, simulated with 1 ms steps and recorded every
 //! 10 ms: ≤ 1e-12 rad in angle and a relative 1e-12 elsewhere). A deliberate change of the physics re-records them with
-//! `EMA_WRITE_REFERENCE=1 cargo test --release -p ema --test trajectories` and says why in
+//! `EMA_WRITE_REFERENCE=1 cargo test --release -p ema --test integration trajectories::` and says why in
 //! its commit.
-
-mod common;
 
 use ema::model::EmaModel;
 use ema::model::variables::{Inputs, Parameters, VARIABLES};
@@ -34,13 +32,13 @@ const SCENARIOS: &[Scenario] = &[
     Scenario {
         name: "sine_cold_low_voltage",
         stop: 1.0,
-        inputs: common::sine_cold_low_voltage,
+        inputs: crate::common::sine_cold_low_voltage,
     },
     // slewing, then the drive switched off and the brake engaged under load.
     Scenario {
         name: "drive_off_brake",
         stop: 1.2,
-        inputs: common::drive_off_brake,
+        inputs: crate::common::drive_off_brake,
     },
 ];
 

@@ -11,8 +11,7 @@ use ema_size::sizing::{self, stamp};
 use fmi_export::contract::Causality;
 use std::collections::HashMap;
 
-mod common;
-use common::catalogs;
+use crate::common::catalogs;
 
 #[test]
 fn a_sized_fmu_names_its_components_and_sources_never_the_baselines() {

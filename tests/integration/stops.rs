@@ -2,8 +2,7 @@
 //! moment the actuator cannot hold ends on them, a stop hit at full rate keeps the energy
 //! booked, and a moment beyond what the stops hold ends the run with an error.
 
-mod common;
-use common::{deg, simulate};
+use crate::common::{deg, simulate};
 use ema::model::variables::{Inputs, Parameters};
 use fmi_export::contract::StepError;
 
@@ -47,7 +46,7 @@ fn a_hinge_moment_beyond_the_actuator_ends_on_the_stop_with_the_static_balance()
     let run = simulate(&p, commanded(0.0, h), 1.0, 1e-3);
     assert!(run.error.is_none(), "{:?}", run.error);
     let o = run.last();
-    let arm = common::Hand::new(&p).arm(o.theta);
+    let arm = crate::common::Hand::new(&p).arm(o.theta);
     let stop_moment = h - o.rod_force * arm;
     let pressed = p.stop_angle_min - o.theta;
     println!(

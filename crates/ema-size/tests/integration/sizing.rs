@@ -10,8 +10,7 @@ use ema_size::sizing::optimize::{self, Problem};
 use ema_size::sizing::outcome::{ComponentKind, Scope};
 use ema_size::sizing::{self, SizingError, snap, stamp};
 
-mod common;
-use common::catalogs;
+use crate::common::catalogs;
 
 fn problem<'a>(
     req: &'a ema_size::requirements::Requirements,

@@ -10,8 +10,6 @@
 //!
 //! The same check runs through the real FMU with fmpy in `fmu-tests/test_dependencies.py`.
 
-mod common;
-
 use ema::model::EmaModel;
 use ema::model::variables::{Inputs, Parameters, VARIABLES};
 use fmi_export::contract::{Causality, FmuModel, VarInfo, VarType};
@@ -30,13 +28,13 @@ const SCENARIOS: &[Scenario] = &[
     Scenario {
         noback_enable: false,
         stop: 1.0,
-        inputs: common::sine_cold_low_voltage,
+        inputs: crate::common::sine_cold_low_voltage,
     },
     // slewing, then the drive off and the brake engaged under load
     Scenario {
         noback_enable: false,
         stop: 1.0,
-        inputs: common::drive_off_brake,
+        inputs: crate::common::drive_off_brake,
     },
     // the rudder case: the hold against the load, where the motor shaft is held by its friction
     // close to breaking away while the current holds the load, so the friction (the brake's

@@ -6,9 +6,7 @@
 //! every requirement below the floor is exit 3, kinematics, naming the floor and the
 //! requirement.
 
-mod common;
-
-use common::catalogs;
+use crate::common::catalogs;
 use ema_size::catalog::GearType;
 use ema_size::requirements::{Requirements, rudder};
 use ema_size::sizing::outcome::Scope;

@@ -10,8 +10,7 @@ use std::collections::HashMap;
 use std::io::Read;
 use std::path::Path;
 
-mod common;
-use common::{ema_size, exported_fmu, stderr, temp};
+use crate::common::{ema_size, exported_fmu, stderr, temp};
 
 fn entry(zip_path: &Path, name: &str) -> Vec<u8> {
     let mut zip = zip::ZipArchive::new(std::fs::File::open(zip_path).unwrap()).unwrap();
@@ -457,5 +456,5 @@ fn the_fmu_variable_reference_in_docs_is_current_and_complete() {
             v.name
         );
     }
-    common::generated_document_is_current("docs/fmu-variables.md", &text);
+    crate::common::generated_document_is_current("docs/fmu-variables.md", &text);
 }

@@ -2,9 +2,7 @@
 //! sizing, with the attachment stiffness that would do, and that stiffness makes them size and
 //! pass (the named cause is true). Nominal scope (the published method) for the runtime.
 
-mod common;
-
-use common::catalogs;
+use crate::common::catalogs;
 use ema_size::catalog::GearType;
 use ema_size::requirements::{Feedback, Requirements, rudder};
 use ema_size::sizing::outcome::Scope;

@@ -1,8 +1,7 @@
 //! The brake's coil delays, the motor cannot drive through an engaged brake without slipping
 //! it, and K_T falls with the magnet temperature — against hand calculations.
 
-mod common;
-use common::{Hand, deg, simulate};
+use crate::common::{Hand, deg, simulate};
 use ema::model::variables::{Inputs, Parameters};
 
 #[test]

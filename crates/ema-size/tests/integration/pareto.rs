@@ -10,8 +10,7 @@ use ema_size::workbench::scenario::Scenario;
 use ema_size::workbench::summary::summarise;
 use ema_size::workbench::target::{Rating, Target};
 
-mod common;
-use common::catalogs;
+use crate::common::catalogs;
 
 fn rudder_front(types: &[GearType], points: usize) -> pareto::ParetoFront {
     let (c, f) = catalogs();

@@ -3,8 +3,7 @@
 //! then regenerates into it; the damping mode shorts the phases. Each scenario against its
 //! hand calculation.
 
-mod common;
-use common::{Hand, deg, simulate};
+use crate::common::{Hand, deg, simulate};
 use ema::model::variables::{Inputs, Parameters};
 
 fn drive_off(hinge_moment: f64, supply_voltage: f64) -> impl Fn(f64) -> Inputs {

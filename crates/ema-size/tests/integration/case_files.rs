@@ -9,8 +9,6 @@ use ema_size::requirements::template::{self, SurfaceClass};
 use ema_size::requirements::{self, Feedback, Requirements};
 use std::path::{Path, PathBuf};
 
-mod common;
-
 fn cases_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases")
 }
@@ -392,5 +390,5 @@ fn the_case_file_reference_in_docs_is_current_and_complete() {
         "{text}"
     );
     assert!(text.contains("| `feedback` |") && text.contains("`\"rod\"`"));
-    common::generated_document_is_current("docs/case-file.md", &text);
+    crate::common::generated_document_is_current("docs/case-file.md", &text);
 }

@@ -2,8 +2,7 @@
 //! message naming them; a run that diverges ends with an error, never with fmi2OK and garbage;
 //! an FMU whose design cannot be read from resources/ does not instantiate.
 
-mod common;
-use common::simulate;
+use crate::common::simulate;
 use ema::model::EmaModel;
 use ema::model::variables::{Inputs, Parameters, vr};
 use fmi_export::contract::{FmuModel, StepError};

@@ -2,9 +2,7 @@
 //! workbench target (FMU, report.json, case file) is judged against its own requirements,
 //! the summary naming the case and where it came from.
 
-mod common;
-
-use common::{ema_size, exported_fmu, output as text, temp};
+use crate::common::{ema_size, exported_fmu, output as text, temp};
 use ema::model::variables::Parameters;
 use ema_size::fmu_package::{self, CASE_FILE};
 use ema_size::requirements::{self, RUDDER_TOML, Requirements};

@@ -62,6 +62,6 @@ pub fn generated_document_is_current(path: &str, generated: &str) {
     assert!(
         checked_in == generated,
         "{path} is not what its generator writes now: rewrite it with \
-         `EMA_BLESS=1 cargo test --release -p ema-size --test <this test>` and commit it"
+         `EMA_BLESS=1 cargo test --release -p ema-size --test integration` and commit it"
     );
 }

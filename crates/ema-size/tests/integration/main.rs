@@ -1,0 +1,28 @@
+//! The integration tests of ema-size: the tool through its library API and its binary.
+//!
+//! One test binary for the crate (linking one binary instead of one per topic); each topic is
+//! a module: `cargo test --release -p <crate> --test integration <topic>::` runs one.
+
+mod bus;
+mod case_files;
+mod cases;
+mod catalog;
+mod cli;
+mod common;
+mod compare;
+mod exchange;
+mod installation;
+mod model_case;
+mod montecarlo;
+mod pareto;
+mod plots;
+mod report;
+mod requirements;
+mod settling;
+mod sizing;
+mod stamp_provenance;
+mod studies;
+mod target_case;
+mod units;
+mod verdicts;
+mod workbench;
