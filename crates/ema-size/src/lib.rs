@@ -11,6 +11,7 @@
 //! - [`exchange`]: what an FMU carries for other toolchains (documentation, icon) and the
 //!   SSP package around it.
 //! - [`compare`]: a result against a stored reference, by the tube method of csv-compare.
+//! - [`run`]: the commands' pipelines (`size`) as library functions, without clap.
 //! - [`error`]: the errors of every layer and the exit code of each.
 
 /// Quantities with units: crate `ema-base`.
@@ -26,5 +27,6 @@ pub mod error;
 pub mod exchange;
 pub mod fmu_package;
 pub mod report;
+pub mod run;
 pub mod sizing;
 pub mod workbench;

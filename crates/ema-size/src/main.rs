@@ -17,7 +17,8 @@ use ema_size::catalog::{Catalogs, GearType, fit};
 use ema_size::error::{Error, IoError, OptionError, VerificationError};
 use ema_size::fmu_package::{self, FmiVersion};
 use ema_size::requirements::{self, Requirements};
-use ema_size::sizing::{self, outcome::Scope};
+use ema_size::run;
+use ema_size::sizing::outcome::Scope;
 use ema_size::units::{self, Dimension, UnitError};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -51,209 +52,460 @@ enum GearChoice {
 #[derive(Subcommand)]
 enum Command {
     /// Size an actuator for a requirements file, verify it and stamp its FMU.
-    Size {
-        /// Requirements file (TOML); default: the embedded rudder case.
-        case: Option<PathBuf>,
-        /// Gear type(s) to size; default: the types the case lists.
-        #[arg(long, value_enum)]
-        gear: Option<GearChoice>,
-        /// Output folder (default out/<case name>).
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Read the catalogues from DIR (same layout as catalogs/) instead of the built-in ones.
-        #[arg(long, value_name = "DIR")]
-        catalogs: Option<PathBuf>,
-        /// The shared library to package (default: libema.so next to this executable).
-        #[arg(long, value_name = "libema.so")]
-        library: Option<PathBuf>,
-        /// FMI version of the stamped FMU: 2 (FMI 2.0) or 3 (FMI 3.0), Co-Simulation.
-        #[arg(long, value_name = "2|3", default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
-        fmi: u8,
-        /// Size and verify at the design point only (the published method: the case step at
-        /// the [environment] temperature and [supply] voltage), not over the [envelope] and
-        /// [small_signal] of the case; report.md says which.
-        #[arg(long)]
-        nominal: bool,
-        /// Write the FMU (and SSP package) of a design that fails its verification, as
-        /// EMA.FAILED.fmu (EMA.FAILED.ssp), to diagnose it; without it none is written. A
-        /// failing design is never written as EMA.fmu, and the exit code stays 3.
-        #[arg(long)]
-        keep_failed: bool,
-    },
+    Size(SizeArgs),
     /// Simulate an actuator (stamped FMU, report.json or case file) in one operating condition.
-    Simulate {
-        /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first).
-        target: PathBuf,
-        /// Surface command: step:30deg (or step:30°, step:0.5rad), sine:AMPLITUDE,FREQUENCY
-        /// (e.g. sine:5deg,2Hz) or a CSV profile.
-        #[arg(long, value_name = "SIGNAL", allow_hyphen_values = true)]
-        command: Option<String>,
-        /// Hinge moment: step:3050 (N.m), step:3.05kN.m, sine:..., or a CSV profile.
-        #[arg(long, value_name = "SIGNAL", allow_hyphen_values = true)]
-        load: Option<String>,
-        /// Temperature: 233.15K or -40degC (the unit is required: a bare number is refused).
-        #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = temperature)]
-        temperature: Option<f64>,
-        /// Supply voltage: 270 or 270V.
-        #[arg(long, value_name = "V", value_parser = voltage)]
-        voltage: Option<f64>,
-        /// Simulated duration: 1.5 (s), 1.5s or 1500ms.
-        #[arg(long, value_name = "TIME", value_parser = time)]
-        stop_time: Option<f64>,
-        /// Output folder.
-        #[arg(long, value_name = "DIR")]
-        out: PathBuf,
-        /// Exit with code 3 when a requirement or rating is not met.
-        #[arg(long)]
-        check: bool,
-    },
+    Simulate(SimulateArgs),
     /// Run a grid (or a random sample) of operating conditions in parallel; with no range,
     /// the corners of the target's own [envelope] (negative load fraction = aiding).
-    Sweep {
-        /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first).
-        target: PathBuf,
-        /// Temperatures A:B:N, each with its unit: 218.15K:343.15K:6 or -55degC:70degC:6.
-        #[arg(long, value_name = "A:B:N", allow_hyphen_values = true)]
-        temperature: Option<String>,
-        /// Supply voltages A:B:N (V).
-        #[arg(long, value_name = "A:B:N")]
-        voltage: Option<String>,
-        /// Hinge moment as fractions of the case's A:B:N.
-        #[arg(long, value_name = "A:B:N", allow_hyphen_values = true)]
-        load_fraction: Option<String>,
-        /// Step amplitudes A:B:N (deg).
-        #[arg(long, value_name = "A:B:N", allow_hyphen_values = true)]
-        amplitude: Option<String>,
-        /// Draw N random conditions in the box instead of the grid.
-        #[arg(long, value_name = "N")]
-        samples: Option<usize>,
-        /// Seed of the random sample.
-        #[arg(long, value_name = "S", default_value_t = 1)]
-        seed: u64,
-        #[command(flatten)]
-        runs: Runs,
-        /// Exit with code 3 when a requirement fails in any condition.
-        #[arg(long, conflicts_with = "shard")]
-        check: bool,
-    },
+    Sweep(SweepArgs),
     /// Monte-Carlo tolerance study: actuators built with parameters drawn from the case's
     /// [tolerances], simulated; the yield, failure modes and what matters most.
-    Montecarlo {
-        /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first);
-        /// the tolerances are the case's (the embedded rudder case for an FMU or a report,
-        /// unless --tolerances names a case file).
-        target: PathBuf,
-        /// Number of samples.
-        #[arg(long, value_name = "N")]
-        samples: usize,
-        /// Seed of the draws.
-        #[arg(long, value_name = "S", default_value_t = 1)]
-        seed: u64,
-        /// Take the [tolerances] of this case file instead of the target's case.
-        #[arg(long, value_name = "CASE.toml")]
-        tolerances: Option<PathBuf>,
-        #[command(flatten)]
-        runs: Runs,
-    },
+    Montecarlo(MontecarloArgs),
     /// Trace the mass–peak-current trade-off over real catalogue combinations, each verified.
-    Pareto {
-        /// Requirements file (TOML); default: the embedded rudder case.
-        case: Option<PathBuf>,
-        /// Number of ε levels of peak current (the front has at most this many designs).
-        #[arg(long, value_name = "N", default_value_t = 8)]
-        points: usize,
-        /// Gear type(s); default: the types the case lists.
-        #[arg(long, value_enum)]
-        gear: Option<GearChoice>,
-        /// Output folder (default out/<case name>-pareto).
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Read the catalogues from DIR instead of the built-in ones.
-        #[arg(long, value_name = "DIR")]
-        catalogs: Option<PathBuf>,
-    },
+    Pareto(ParetoArgs),
     /// Join shard files (from `sweep`/`montecarlo --shard K/N`) into the study's usual outputs.
-    Merge {
-        /// Shard files, or folders holding them.
-        #[arg(required = true)]
-        shards: Vec<PathBuf>,
-        /// Output folder.
-        #[arg(long, value_name = "DIR")]
-        out: PathBuf,
-    },
+    Merge(MergeArgs),
     /// Small-signal frequency response of the deflection to the command (sine dwell).
-    Freq {
-        /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first).
-        target: PathBuf,
-        /// Command amplitude (e.g. 1deg).
-        #[arg(long, value_name = "ANGLE", default_value = "1deg")]
-        amplitude: String,
-        /// Frequencies A:B:N, log-spaced (Hz).
-        #[arg(long, value_name = "A:B:N", default_value = "0.1:20:30")]
-        frequencies: String,
-        /// Output folder.
-        #[arg(long, value_name = "DIR")]
-        out: PathBuf,
-    },
+    Freq(FreqArgs),
     /// Write a commented case template: every key with its unit and meaning, values typical
     /// of the surface class (each an example to replace with your programme's).
-    Init {
-        /// The surface class whose typical values the template holds.
-        #[arg(long, value_enum, default_value = "rudder")]
-        class: InitClass,
-        /// Where to write it (default: <class>.toml in the current folder); never overwritten.
-        #[arg(long, value_name = "FILE")]
-        out: Option<PathBuf>,
-    },
+    Init(InitArgs),
     /// Case files of the class of ema-brief §7.
-    Cases {
-        #[command(subcommand)]
-        action: CasesAction,
-    },
+    Cases(CasesArgs),
     /// Print the catalogues' contents and the quality of every fit.
-    Catalogs {
-        #[arg(long, value_name = "DIR")]
-        catalogs: Option<PathBuf>,
-    },
+    Catalogs(CatalogsArgs),
     /// Write the FMU of the baseline rudder actuator.
-    Export {
-        /// Where to write the .fmu file.
-        #[arg(short, long, value_name = "PATH.fmu")]
-        output: PathBuf,
-        /// The shared library to package (default: libema.so next to this executable).
-        #[arg(long, value_name = "libema.so")]
-        library: Option<PathBuf>,
-        /// Also write the SSP 1.0 package of the FMU (SystemStructure.ssd + parameter set).
-        #[arg(long, value_name = "PATH.ssp")]
-        ssp: Option<PathBuf>,
-        /// FMI version: 2 (FMI 2.0) or 3 (FMI 3.0), Co-Simulation.
-        #[arg(long, value_name = "2|3", default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
-        fmi: u8,
-    },
+    Export(ExportArgs),
     /// Judge a result CSV against a reference CSV with csv-compare's tube (exit 3 when a
     /// variable leaves its tube).
-    Compare {
-        /// The result (fmpy's write_csv layout, or ema-size's result.csv).
-        result: PathBuf,
-        /// The stored reference, same layout.
-        reference: PathBuf,
-        /// csv-compare's relative tolerance: δt = R·duration, δv = R·(range + |min|) for a run from 0.
-        #[arg(long, value_name = "R", default_value_t = ema_size::compare::DEFAULT_TOLERANCE)]
-        tolerance: f64,
-        /// Half-width of every tube in time (s), replacing the relative one.
-        #[arg(long, value_name = "S")]
-        time_tolerance: Option<f64>,
-        /// Half-height of one variable's tube, in its unit (repeatable): --value-tolerance theta=1e-4.
-        #[arg(long, value_name = "NAME=VALUE")]
-        value_tolerance: Vec<String>,
-        /// Compare only these variables (comma-separated; default: every column of the reference).
-        #[arg(long, value_name = "NAMES", value_delimiter = ',')]
-        variables: Option<Vec<String>>,
-        /// Where to write the plots of the variables that leave their tube (default:
-        /// <RESULT folder>/<RESULT stem>-compare).
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-    },
+    Compare(CompareArgs),
+}
+
+/// `ema-size size`.
+#[derive(clap::Args)]
+struct SizeArgs {
+    /// Requirements file (TOML); default: the embedded rudder case.
+    case: Option<PathBuf>,
+    /// Gear type(s) to size; default: the types the case lists.
+    #[arg(long, value_enum)]
+    gear: Option<GearChoice>,
+    /// Output folder (default out/<case name>).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Read the catalogues from DIR (same layout as catalogs/) instead of the built-in ones.
+    #[arg(long, value_name = "DIR")]
+    catalogs: Option<PathBuf>,
+    /// The shared library to package (default: libema.so next to this executable).
+    #[arg(long, value_name = "libema.so")]
+    library: Option<PathBuf>,
+    /// FMI version of the stamped FMU: 2 (FMI 2.0) or 3 (FMI 3.0), Co-Simulation.
+    #[arg(long, value_name = "2|3", default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+    fmi: u8,
+    /// Size and verify at the design point only (the published method: the case step at
+    /// the [environment] temperature and [supply] voltage), not over the [envelope] and
+    /// [small_signal] of the case; report.md says which.
+    #[arg(long)]
+    nominal: bool,
+    /// Write the FMU (and SSP package) of a design that fails its verification, as
+    /// EMA.FAILED.fmu (EMA.FAILED.ssp), to diagnose it; without it none is written. A
+    /// failing design is never written as EMA.fmu, and the exit code stays 3.
+    #[arg(long)]
+    keep_failed: bool,
+}
+
+/// `ema-size simulate`.
+#[derive(clap::Args)]
+struct SimulateArgs {
+    /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first).
+    target: PathBuf,
+    /// Surface command: step:30deg (or step:30°, step:0.5rad), sine:AMPLITUDE,FREQUENCY
+    /// (e.g. sine:5deg,2Hz) or a CSV profile.
+    #[arg(long, value_name = "SIGNAL", allow_hyphen_values = true)]
+    command: Option<String>,
+    /// Hinge moment: step:3050 (N.m), step:3.05kN.m, sine:..., or a CSV profile.
+    #[arg(long, value_name = "SIGNAL", allow_hyphen_values = true)]
+    load: Option<String>,
+    /// Temperature: 233.15K or -40degC (the unit is required: a bare number is refused).
+    #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = temperature)]
+    temperature: Option<f64>,
+    /// Supply voltage: 270 or 270V.
+    #[arg(long, value_name = "V", value_parser = voltage)]
+    voltage: Option<f64>,
+    /// Simulated duration: 1.5 (s), 1.5s or 1500ms.
+    #[arg(long, value_name = "TIME", value_parser = time)]
+    stop_time: Option<f64>,
+    /// Output folder.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Exit with code 3 when a requirement or rating is not met.
+    #[arg(long)]
+    check: bool,
+}
+
+/// `ema-size sweep`.
+#[derive(clap::Args)]
+struct SweepArgs {
+    /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first).
+    target: PathBuf,
+    /// Temperatures A:B:N, each with its unit: 218.15K:343.15K:6 or -55degC:70degC:6.
+    #[arg(long, value_name = "A:B:N", allow_hyphen_values = true)]
+    temperature: Option<String>,
+    /// Supply voltages A:B:N (V).
+    #[arg(long, value_name = "A:B:N")]
+    voltage: Option<String>,
+    /// Hinge moment as fractions of the case's A:B:N.
+    #[arg(long, value_name = "A:B:N", allow_hyphen_values = true)]
+    load_fraction: Option<String>,
+    /// Step amplitudes A:B:N (deg).
+    #[arg(long, value_name = "A:B:N", allow_hyphen_values = true)]
+    amplitude: Option<String>,
+    /// Draw N random conditions in the box instead of the grid.
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    /// Seed of the random sample.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    runs: Runs,
+    /// Exit with code 3 when a requirement fails in any condition.
+    #[arg(long, conflicts_with = "shard")]
+    check: bool,
+}
+
+/// `ema-size montecarlo`.
+#[derive(clap::Args)]
+struct MontecarloArgs {
+    /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first);
+    /// the tolerances are the case's (the embedded rudder case for an FMU or a report,
+    /// unless --tolerances names a case file).
+    target: PathBuf,
+    /// Number of samples.
+    #[arg(long, value_name = "N")]
+    samples: usize,
+    /// Seed of the draws.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    seed: u64,
+    /// Take the [tolerances] of this case file instead of the target's case.
+    #[arg(long, value_name = "CASE.toml")]
+    tolerances: Option<PathBuf>,
+    #[command(flatten)]
+    runs: Runs,
+}
+
+/// `ema-size pareto`.
+#[derive(clap::Args)]
+struct ParetoArgs {
+    /// Requirements file (TOML); default: the embedded rudder case.
+    case: Option<PathBuf>,
+    /// Number of ε levels of peak current (the front has at most this many designs).
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    points: usize,
+    /// Gear type(s); default: the types the case lists.
+    #[arg(long, value_enum)]
+    gear: Option<GearChoice>,
+    /// Output folder (default out/<case name>-pareto).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Read the catalogues from DIR instead of the built-in ones.
+    #[arg(long, value_name = "DIR")]
+    catalogs: Option<PathBuf>,
+}
+
+/// `ema-size merge`.
+#[derive(clap::Args)]
+struct MergeArgs {
+    /// Shard files, or folders holding them.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+}
+
+/// `ema-size freq`.
+#[derive(clap::Args)]
+struct FreqArgs {
+    /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first).
+    target: PathBuf,
+    /// Command amplitude (e.g. 1deg).
+    #[arg(long, value_name = "ANGLE", default_value = "1deg")]
+    amplitude: String,
+    /// Frequencies A:B:N, log-spaced (Hz).
+    #[arg(long, value_name = "A:B:N", default_value = "0.1:20:30")]
+    frequencies: String,
+    /// Output folder.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+}
+
+/// `ema-size init`.
+#[derive(clap::Args)]
+struct InitArgs {
+    /// The surface class whose typical values the template holds.
+    #[arg(long, value_enum, default_value = "rudder")]
+    class: InitClass,
+    /// Where to write it (default: <class>.toml in the current folder); never overwritten.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+/// `ema-size cases`.
+#[derive(clap::Args)]
+struct CasesArgs {
+    #[command(subcommand)]
+    action: CasesAction,
+}
+
+/// `ema-size catalogs`.
+#[derive(clap::Args)]
+struct CatalogsArgs {
+    #[arg(long, value_name = "DIR")]
+    catalogs: Option<PathBuf>,
+}
+
+/// `ema-size export`.
+#[derive(clap::Args)]
+struct ExportArgs {
+    /// Where to write the .fmu file.
+    #[arg(short, long, value_name = "PATH.fmu")]
+    output: PathBuf,
+    /// The shared library to package (default: libema.so next to this executable).
+    #[arg(long, value_name = "libema.so")]
+    library: Option<PathBuf>,
+    /// Also write the SSP 1.0 package of the FMU (SystemStructure.ssd + parameter set).
+    #[arg(long, value_name = "PATH.ssp")]
+    ssp: Option<PathBuf>,
+    /// FMI version: 2 (FMI 2.0) or 3 (FMI 3.0), Co-Simulation.
+    #[arg(long, value_name = "2|3", default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+    fmi: u8,
+}
+
+/// `ema-size compare`.
+#[derive(clap::Args)]
+struct CompareArgs {
+    /// The result (fmpy's write_csv layout, or ema-size's result.csv).
+    result: PathBuf,
+    /// The stored reference, same layout.
+    reference: PathBuf,
+    /// csv-compare's relative tolerance: δt = R·duration, δv = R·(range + |min|) for a run from 0.
+    #[arg(long, value_name = "R", default_value_t = ema_size::compare::DEFAULT_TOLERANCE)]
+    tolerance: f64,
+    /// Half-width of every tube in time (s), replacing the relative one.
+    #[arg(long, value_name = "S")]
+    time_tolerance: Option<f64>,
+    /// Half-height of one variable's tube, in its unit (repeatable): --value-tolerance theta=1e-4.
+    #[arg(long, value_name = "NAME=VALUE")]
+    value_tolerance: Vec<String>,
+    /// Compare only these variables (comma-separated; default: every column of the reference).
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    variables: Option<Vec<String>>,
+    /// Where to write the plots of the variables that leave their tube (default:
+    /// <RESULT folder>/<RESULT stem>-compare).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+impl Command {
+    fn run(self) -> Result<(), Error> {
+        match self {
+            Command::Size(args) => args.run(),
+            Command::Simulate(args) => args.run(),
+            Command::Sweep(args) => args.run(),
+            Command::Montecarlo(args) => args.run(),
+            Command::Pareto(args) => args.run(),
+            Command::Merge(args) => args.run(),
+            Command::Freq(args) => args.run(),
+            Command::Init(args) => args.run(),
+            Command::Cases(args) => args.run(),
+            Command::Catalogs(args) => args.run(),
+            Command::Export(args) => args.run(),
+            Command::Compare(args) => args.run(),
+        }
+    }
+}
+impl SizeArgs {
+    /// `ema-size` with no command: the embedded rudder case for its gear types, into
+    /// out/rudder/, over its envelope, as FMI 2.0.
+    fn embedded_rudder() -> SizeArgs {
+        SizeArgs {
+            case: None,
+            gear: None,
+            out: None,
+            catalogs: None,
+            library: None,
+            fmi: 2,
+            nominal: false,
+            keep_failed: false,
+        }
+    }
+
+    fn run(self) -> Result<(), Error> {
+        let options = run::SizeOptions {
+            case: self.case,
+            gear_types: gear_choice(self.gear),
+            out: self.out,
+            catalogs: self.catalogs,
+            library: library(self.library)?,
+            version: fmi_version(self.fmi),
+            scope: if self.nominal {
+                Scope::Nominal
+            } else {
+                Scope::Envelope
+            },
+            keep_failed: self.keep_failed,
+        };
+        run::size(&options, &mut |line| println!("{line}")).map(|_| ())
+    }
+}
+
+impl SimulateArgs {
+    fn run(self) -> Result<(), Error> {
+        let SimulateArgs {
+            target,
+            command,
+            load,
+            temperature,
+            voltage,
+            stop_time,
+            out,
+            check,
+        } = self;
+        simulate(
+            &target,
+            command,
+            load,
+            temperature,
+            voltage,
+            stop_time,
+            &out,
+            check,
+        )
+    }
+}
+
+impl SweepArgs {
+    fn run(self) -> Result<(), Error> {
+        let SweepArgs {
+            target,
+            temperature,
+            voltage,
+            load_fraction,
+            amplitude,
+            samples,
+            seed,
+            runs,
+            check,
+        } = self;
+        sweep(
+            &target,
+            [temperature, voltage, load_fraction, amplitude],
+            samples,
+            seed,
+            &runs,
+            check,
+        )
+    }
+}
+
+impl MontecarloArgs {
+    fn run(self) -> Result<(), Error> {
+        let MontecarloArgs {
+            target,
+            samples,
+            seed,
+            tolerances,
+            runs,
+        } = self;
+        cli_studies::montecarlo(&target, tolerances.as_deref(), samples, seed, &runs)
+    }
+}
+
+impl ParetoArgs {
+    fn run(self) -> Result<(), Error> {
+        let ParetoArgs {
+            case,
+            points,
+            gear,
+            out,
+            catalogs,
+        } = self;
+        cli_studies::pareto(case.as_deref(), points, gear, out, catalogs.as_deref())
+    }
+}
+
+impl MergeArgs {
+    fn run(self) -> Result<(), Error> {
+        let MergeArgs { shards, out } = self;
+        cli_studies::merge(&shards, &out)
+    }
+}
+
+impl FreqArgs {
+    fn run(self) -> Result<(), Error> {
+        let FreqArgs {
+            target,
+            amplitude,
+            frequencies,
+            out,
+        } = self;
+        freq(&target, &amplitude, &frequencies, &out)
+    }
+}
+
+impl InitArgs {
+    fn run(self) -> Result<(), Error> {
+        let InitArgs { class, out } = self;
+        init(class, out)
+    }
+}
+
+impl CasesArgs {
+    fn run(self) -> Result<(), Error> {
+        let CasesArgs { action } = self;
+        cases(action)
+    }
+}
+
+impl CatalogsArgs {
+    fn run(self) -> Result<(), Error> {
+        let CatalogsArgs { catalogs } = self;
+        print_catalogs(catalogs.as_deref())
+    }
+}
+
+impl ExportArgs {
+    fn run(self) -> Result<(), Error> {
+        let ExportArgs {
+            output,
+            library,
+            ssp,
+            fmi,
+        } = self;
+        export(&output, library, ssp.as_deref(), fmi_version(fmi))
+    }
+}
+
+impl CompareArgs {
+    fn run(self) -> Result<(), Error> {
+        let CompareArgs {
+            result,
+            reference,
+            tolerance,
+            time_tolerance,
+            value_tolerance,
+            variables,
+            out,
+        } = self;
+        compare(
+            &result,
+            &reference,
+            tolerance,
+            time_tolerance,
+            &value_tolerance,
+            variables,
+            out,
+        )
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -324,123 +576,8 @@ pub(crate) struct Runs {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => size(
-            None,
-            None,
-            None,
-            None,
-            None,
-            FmiVersion::Fmi2,
-            Scope::Envelope,
-            false,
-        ),
-        Some(Command::Size {
-            case,
-            gear,
-            out,
-            catalogs,
-            library,
-            fmi,
-            nominal,
-            keep_failed,
-        }) => size(
-            case.as_deref(),
-            gear,
-            out,
-            catalogs.as_deref(),
-            library,
-            fmi_version(fmi),
-            if nominal {
-                Scope::Nominal
-            } else {
-                Scope::Envelope
-            },
-            keep_failed,
-        ),
-        Some(Command::Catalogs { catalogs }) => print_catalogs(catalogs.as_deref()),
-        Some(Command::Init { class, out }) => init(class, out),
-        Some(Command::Cases { action }) => cases(action),
-        Some(Command::Sweep {
-            target,
-            temperature,
-            voltage,
-            load_fraction,
-            amplitude,
-            samples,
-            seed,
-            runs,
-            check,
-        }) => sweep(
-            &target,
-            [temperature, voltage, load_fraction, amplitude],
-            samples,
-            seed,
-            &runs,
-            check,
-        ),
-        Some(Command::Montecarlo {
-            target,
-            samples,
-            seed,
-            tolerances,
-            runs,
-        }) => cli_studies::montecarlo(&target, tolerances.as_deref(), samples, seed, &runs),
-        Some(Command::Pareto {
-            case,
-            points,
-            gear,
-            out,
-            catalogs,
-        }) => cli_studies::pareto(case.as_deref(), points, gear, out, catalogs.as_deref()),
-        Some(Command::Merge { shards, out }) => cli_studies::merge(&shards, &out),
-        Some(Command::Freq {
-            target,
-            amplitude,
-            frequencies,
-            out,
-        }) => freq(&target, &amplitude, &frequencies, &out),
-        Some(Command::Simulate {
-            target,
-            command,
-            load,
-            temperature,
-            voltage,
-            stop_time,
-            out,
-            check,
-        }) => simulate(
-            &target,
-            command,
-            load,
-            temperature,
-            voltage,
-            stop_time,
-            &out,
-            check,
-        ),
-        Some(Command::Export {
-            output,
-            library,
-            ssp,
-            fmi,
-        }) => export(&output, library, ssp.as_deref(), fmi_version(fmi)),
-        Some(Command::Compare {
-            result,
-            reference,
-            tolerance,
-            time_tolerance,
-            value_tolerance,
-            variables,
-            out,
-        }) => compare(
-            &result,
-            &reference,
-            tolerance,
-            time_tolerance,
-            &value_tolerance,
-            variables,
-            out,
-        ),
+        None => SizeArgs::embedded_rudder().run(),
+        Some(command) => command.run(),
     };
     // the exit code is chosen by the type of the error (ema_size::error)
     match result {
@@ -549,10 +686,7 @@ fn cases(action: CasesAction) -> Result<(), Error> {
 }
 
 fn load_catalogs(dir: Option<&Path>) -> Result<Catalogs, Error> {
-    Ok(match dir {
-        Some(d) => Catalogs::from_dir(d),
-        None => Catalogs::embedded(),
-    }?)
+    run::catalogs(dir)
 }
 
 fn print_catalogs(dir: Option<&Path>) -> Result<(), Error> {
@@ -622,236 +756,21 @@ fn export(
     Ok(())
 }
 
+/// The gear types `--gear` names; `None` without it (the case's own).
+fn gear_choice(choice: Option<GearChoice>) -> Option<Vec<GearType>> {
+    Some(match choice? {
+        GearChoice::All => GearType::ALL.to_vec(),
+        GearChoice::Spur => vec![GearType::Spur],
+        GearChoice::Helical => vec![GearType::Helical],
+        GearChoice::Bevel => vec![GearType::Bevel],
+        GearChoice::Hypoid => vec![GearType::Hypoid],
+        GearChoice::Worm => vec![GearType::Worm],
+    })
+}
+
+/// The gear types `--gear` names, else those the case lists.
 fn gear_types(choice: Option<GearChoice>, req: &Requirements) -> Vec<GearType> {
-    match choice {
-        None => req.gear_types.clone(),
-        Some(GearChoice::All) => GearType::ALL.to_vec(),
-        Some(GearChoice::Spur) => vec![GearType::Spur],
-        Some(GearChoice::Helical) => vec![GearType::Helical],
-        Some(GearChoice::Bevel) => vec![GearType::Bevel],
-        Some(GearChoice::Hypoid) => vec![GearType::Hypoid],
-        Some(GearChoice::Worm) => vec![GearType::Worm],
-    }
-}
-
-/// Prints the stale sized files removed from the output folder, and why.
-fn report_removed(removed: &[PathBuf], why: &str) {
-    for path in removed {
-        println!(
-            "removed {} (stale, from an earlier run): {why}",
-            path.display()
-        );
-    }
-}
-
-/// `infeasible.json` in `dir` when sizing stopped on a physical cause: the cause, the binding
-/// constraint, the detail and the change of the case that removes the cause
-/// (`sizing::remedy`), also printed; `None` for other errors.
-fn write_infeasible(
-    dir: &Path,
-    req: &Requirements,
-    e: &sizing::SizingError,
-) -> Result<Option<PathBuf>, Error> {
-    let sizing::SizingError::Infeasible {
-        cause,
-        constraint,
-        detail,
-    } = e
-    else {
-        return Ok(None);
-    };
-    let remedy = sizing::remedy::remedy(req, e);
-    if remedy.is_empty() {
-        println!(
-            "{cause}: no change of the case removes it; the message names the catalogue bound"
-        );
-    } else {
-        println!(
-            "{cause}: the change that removes this cause (another may remain): {}",
-            remedy
-                .iter()
-                .map(|c| format!("{} = \"{}\"", c.key, c.value))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
-    let json = serde_json::json!({
-        "case": req.name,
-        "cause": cause.name(),
-        "constraint": constraint,
-        "detail": detail,
-        "relax": remedy.iter().map(|c| (c.key.clone(), serde_json::Value::from(c.value.clone())))
-            .collect::<serde_json::Map<_, _>>(),
-    });
-    let file = dir.join("infeasible.json");
-    std::fs::create_dir_all(dir)
-        .and_then(|()| std::fs::write(&file, format!("{json:#}\n")))
-        .map_err(|source| IoError {
-            path: file.clone(),
-            source,
-        })?;
-    Ok(Some(file))
-}
-
-#[allow(clippy::too_many_arguments)]
-fn size(
-    case: Option<&Path>,
-    gear: Option<GearChoice>,
-    out: Option<PathBuf>,
-    catalogs: Option<&Path>,
-    library_path: Option<PathBuf>,
-    version: FmiVersion,
-    scope: Scope,
-    keep_failed: bool,
-) -> Result<(), Error> {
-    use ema_size::exchange::{SizedFiles, remove_stale};
-    use ema_size::sizing::outcome::{Verdict, VerdictKind};
-    let mut req = match case {
-        Some(path) => requirements::load(path)?,
-        None => requirements::rudder(),
-    };
-    req.gear_types = gear_types(gear, &req);
-    // the model's <ModelStructure> (derived by probing the model, the same for every design)
-    // is worked out beside the sizing instead of after it
-    let structure = std::thread::spawn(|| {
-        fmu_package::model_structure();
-    });
-    let lib = library(library_path)?;
-    let cat = load_catalogs(catalogs)?;
-    let fits = fit::fit(&cat)?;
-    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&req.name));
-    let outcome = match sizing::size_in(&req, &cat, &fits, scope) {
-        Ok(outcome) => outcome,
-        Err(e) => {
-            if e.exit_code() == ema_size::error::EXIT_FAILS {
-                let removed = remove_stale(&dir, None)?;
-                report_removed(&removed, "this run sizes no design");
-                if let Some(file) = write_infeasible(&dir, &req, &e)? {
-                    println!("wrote {}", file.display());
-                }
-            }
-            return Err(e.into());
-        }
-    };
-    let chosen = outcome.chosen();
-    let pass = chosen.verification.pass;
-    let files = SizedFiles::of(pass, keep_failed);
-    let source = match case {
-        Some(path) => path.display().to_string(),
-        None => "the rudder case embedded in ema-size (cases/rudder.toml)".to_string(),
-    };
-    let case_file = fmu_package::case_file(&outcome.case, &source);
-    if let Err(panic) = structure.join() {
-        std::panic::resume_unwind(panic);
-    }
-    let mut removed = remove_stale(&dir, files)?;
-    let stale = dir.join("infeasible.json");
-    if stale.is_file() {
-        std::fs::remove_file(&stale).map_err(|source| IoError {
-            path: stale.clone(),
-            source,
-        })?;
-        removed.push(stale);
-    }
-    report_removed(
-        &removed,
-        if pass {
-            "this design passes its verification"
-        } else {
-            "this design fails its verification"
-        },
-    );
-    if let Some(files) = files {
-        fmu_package::write_fmu_as(
-            &dir.join(files.fmu),
-            &chosen.params,
-            &case_file,
-            &lib,
-            version,
-            Some(&fmu_package::Provenance::of(chosen, &outcome.case)),
-        )?;
-    }
-    let mut written = ema_size::report::write_reports(&dir, &outcome, files.map(|f| f.fmu))?;
-    let csv = dir.join("verification.csv");
-    ema_size::workbench::write_csv(&csv, &chosen.run)?;
-    written.push(csv);
-    if let Some(files) = files {
-        let (packaged, note) = ema_size::exchange::package_sized(&dir, &outcome, case, files)?;
-        written.extend(packaged);
-        if let Some(note) = note {
-            println!("{note}");
-        }
-    }
-
-    let verdicts = outcome
-        .verdicts()
-        .map_err(|e| Error::Internal(format!("sizing outcome: {e}")))?;
-    println!(
-        "case `{}`: {} gear type(s) asked for, {} sized and verified over {}",
-        req.name,
-        verdicts.len(),
-        outcome.alternatives.len(),
-        scope.describe()
-    );
-    for g in &verdicts {
-        let (mark, mass) = match g.verdict {
-            Verdict::Sized { index, design } => (
-                if index == outcome.chosen { "→" } else { " " },
-                format!("{:7.2} kg", design.total_mass),
-            ),
-            Verdict::NotSized(_) => (" ", format!("{:>10}", "—")),
-        };
-        println!(
-            "  {mark} {:<8} {mass}  {}{}",
-            g.gear_type.to_string(),
-            match g.verdict.kind() {
-                VerdictKind::Pass => "verification pass",
-                VerdictKind::Fail => "verification FAIL",
-                other => other.name(),
-            },
-            g.verdict
-                .reason()
-                .map(|r| format!(" — {r}"))
-                .unwrap_or_default()
-        );
-    }
-    for c in &chosen.components {
-        println!(
-            "    {:<10} {} {} ({:.2} kg, {} margin {:+.0} %)",
-            c.kind.name(),
-            c.maker,
-            c.model,
-            c.mass_kg,
-            c.rating_name,
-            100.0 * c.margin
-        );
-    }
-    let reports = written
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect::<Vec<_>>()
-        .join(", ");
-    match files {
-        Some(files) if pass => println!("wrote {} and {reports}", dir.join(files.fmu).display()),
-        Some(files) => println!(
-            "wrote {} (the design FAILS its verification: kept by --keep-failed to diagnose \
-             it, not to use) and {reports}",
-            dir.join(files.fmu).display()
-        ),
-        None => println!(
-            "wrote {reports}; no FMU: the design fails its verification (--keep-failed writes \
-             it as {})",
-            SizedFiles::FAILED.fmu
-        ),
-    }
-    if !pass {
-        return Err(VerificationError::Design {
-            scope: chosen.verification.scope,
-            unmet: chosen.verification.unmet(),
-        }
-        .into());
-    }
-    Ok(())
+    gear_choice(choice).unwrap_or_else(|| req.gear_types.clone())
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -18,6 +18,7 @@ mod pareto;
 mod plots;
 mod report;
 mod requirements;
+mod run;
 mod settling;
 mod sizing;
 mod stamp_provenance;

@@ -1,0 +1,80 @@
+//! `ema_size::run::size`, the `size` command as a library function (issue 20 item 3): called
+//! without the binary, it writes what the command writes and says what the command prints.
+
+use crate::common::temp;
+use ema_size::catalog::GearType;
+use ema_size::error::Error;
+use ema_size::fmu_package::{self, FmiVersion};
+use ema_size::run::{self, SizeOptions};
+use ema_size::sizing::outcome::Scope;
+use std::path::PathBuf;
+
+fn options(case: &str, out: PathBuf) -> SizeOptions {
+    SizeOptions {
+        case: Some(
+            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("../../cases")
+                .join(case),
+        ),
+        gear_types: Some(vec![GearType::Spur]),
+        out: Some(out),
+        catalogs: None,
+        library: fmu_package::default_library().expect("libema.so built beside the tests"),
+        version: FmiVersion::Fmi2,
+        scope: Scope::Nominal,
+        keep_failed: false,
+    }
+}
+
+#[test]
+fn size_as_a_library_function_writes_the_fmu_and_the_reports_and_says_so() {
+    let dir = temp("run-size");
+    let mut said = Vec::new();
+    let sized = run::size(&options("aileron-small.toml", dir.clone()), &mut |l| {
+        said.push(l.to_string())
+    })
+    .expect("the small aileron sizes at its design point");
+    assert_eq!(sized.fmu.as_deref(), Some(dir.join("EMA.fmu").as_path()));
+    assert!(dir.join("EMA.fmu").is_file() && dir.join("report.json").is_file());
+    assert!(
+        sized.written.iter().all(|p| p.is_file()),
+        "{:?}",
+        sized.written
+    );
+    assert!(sized.outcome.chosen().verification.pass);
+    assert_eq!(sized.outcome.chosen().gear_type, GearType::Spur);
+    let text = said.join("\n");
+    assert!(
+        text.contains("case `aileron-small`: 1 gear type(s) asked for"),
+        "{text}"
+    );
+    assert!(
+        text.contains("wrote ") && text.contains("EMA.fmu"),
+        "{text}"
+    );
+}
+
+#[test]
+fn an_infeasible_case_writes_infeasible_json_and_returns_the_sizing_error() {
+    let dir = temp("run-infeasible");
+    let mut opts = options("rudder.toml", dir.clone());
+    // the rudder's 30 deg at 40 deg/s cannot settle in 0.5 s: a kinematics exit
+    let case = dir.join("fast.toml");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = ema_size::requirements::RUDDER_TOML
+        .replace("settling_time = \"850 ms\"", "settling_time = \"500 ms\"");
+    assert_ne!(text, ema_size::requirements::RUDDER_TOML);
+    std::fs::write(&case, text).unwrap();
+    opts.case = Some(case);
+    let mut said = Vec::new();
+    let e = run::size(&opts, &mut |l| said.push(l.to_string())).unwrap_err();
+    assert!(matches!(e, Error::Sizing(_)), "{e}");
+    assert_eq!(e.exit_code(), 3);
+    let json = std::fs::read_to_string(dir.join("infeasible.json")).unwrap();
+    assert!(json.contains("\"cause\": \"kinematics\""), "{json}");
+    assert!(
+        said.iter().any(|l| l.starts_with("kinematics: the change")),
+        "{said:?}"
+    );
+    assert!(!dir.join("EMA.fmu").exists());
+}
