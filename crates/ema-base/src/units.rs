@@ -445,9 +445,73 @@ impl fmt::Display for Dimension {
     }
 }
 
+/// The range grammar of the command line, `A:B:N` (sweep ranges, `freq --frequencies`): the
+/// endpoints A and B, each read by `endpoint` (which says why one cannot be used), and a whole
+/// number of points N ≥ 1. `form` is what a malformed text is told is expected, e.g.
+/// `"A:B:N (from, to, number of points), e.g. 0:1:3"`. The error is the text an option's
+/// message gives after the option and its value.
+pub fn parse_range(
+    text: &str,
+    form: &str,
+    endpoint: &dyn Fn(&str) -> Result<f64, String>,
+) -> Result<(f64, f64, usize), String> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let [a, b, n] = parts[..] else {
+        return Err(format!("expected {form}"));
+    };
+    let from = endpoint(a.trim()).map_err(|e| format!("A {e}"))?;
+    let to = endpoint(b.trim()).map_err(|e| format!("B {e}"))?;
+    let n: usize = n.trim().parse().map_err(|_| {
+        format!(
+            "N `{}` is not a whole number of points (expected A:B:N)",
+            n.trim()
+        )
+    })?;
+    if n == 0 {
+        return Err("N must be at least 1".into());
+    }
+    Ok((from, to, n))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_range_grammar_reads_a_b_n_and_names_each_fault() {
+        let volts = |t: &str| parse_cli(t, Dimension::Voltage).map_err(|e| e.to_string());
+        let form = "A:B:N (from, to, number of points), e.g. 250:280:4";
+        assert_eq!(
+            parse_range("250 V:280:4", form, &volts),
+            Ok((250.0, 280.0, 4))
+        );
+        assert_eq!(
+            parse_range("250:280", form, &volts),
+            Err(format!("expected {form}"))
+        );
+        assert_eq!(
+            parse_range("1:2:3:4", form, &volts),
+            Err(format!("expected {form}"))
+        );
+        assert!(
+            parse_range("x:280:4", form, &volts)
+                .unwrap_err()
+                .starts_with("A ")
+        );
+        assert!(
+            parse_range("250:x:4", form, &volts)
+                .unwrap_err()
+                .starts_with("B ")
+        );
+        assert_eq!(
+            parse_range("250:280:2.5", form, &volts),
+            Err("N `2.5` is not a whole number of points (expected A:B:N)".into())
+        );
+        assert_eq!(
+            parse_range("250:280:0", form, &volts),
+            Err("N must be at least 1".into())
+        );
+    }
 
     #[test]
     fn number_prefix_reads_decimal_numbers_only() {

@@ -63,31 +63,17 @@ impl Default for FreqSpec {
 pub fn parse_frequencies(text: &str) -> Result<Vec<f64>, OptionError> {
     let fail = |why: String| OptionError::new("--frequencies", text, why);
     // an endpoint: a frequency (a bare number is in Hz, [`crate::units`]), positive
-    let hertz = |end: &str, t: &str| match units::parse_cli(t.trim(), Dimension::Frequency) {
+    let hertz = |t: &str| match units::parse_cli(t, Dimension::Frequency) {
         Ok(f) if f > 0.0 => Ok(f),
-        Ok(_) => Err(fail(format!(
-            "{end} `{}`: a frequency must be positive and finite",
-            t.trim()
-        ))),
-        Err(e) => Err(fail(format!("{end} {e}"))),
+        Ok(_) => Err(format!("`{t}`: a frequency must be positive and finite")),
+        Err(e) => Err(e.to_string()),
     };
-    let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() != 3 {
-        return Err(fail(
-            "expected A:B:N (from, to in Hz, number of log-spaced points), e.g. 0.1:20:30".into(),
-        ));
-    }
-    let a = hertz("A", parts[0])?;
-    let b = hertz("B", parts[1])?;
-    let n: usize = parts[2].trim().parse().map_err(|_| {
-        fail(format!(
-            "N `{}` is not a whole number of points (expected A:B:N)",
-            parts[2].trim()
-        ))
-    })?;
-    if n == 0 {
-        return Err(fail("N must be at least 1".into()));
-    }
+    let (a, b, n) = units::parse_range(
+        text,
+        "A:B:N (from, to in Hz, number of log-spaced points), e.g. 0.1:20:30",
+        &hertz,
+    )
+    .map_err(fail)?;
     if n == 1 {
         return Ok(vec![a]);
     }

@@ -131,25 +131,13 @@ pub enum EndpointError {
 
 /// Parses `A:B:N` for `option` (named in every error, with what was expected).
 pub fn parse_range(option: &str, text: &str, unit: Unit) -> Result<Range, OptionError> {
-    let fail = |why: String| OptionError::new(option, text, why);
-    let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() != 3 {
-        return Err(fail(format!(
-            "expected A:B:N (from, to, number of points), e.g. {}",
-            unit.example()
-        )));
-    }
-    let from = unit.value(parts[0]).map_err(|e| fail(format!("A {e}")))?;
-    let to = unit.value(parts[1]).map_err(|e| fail(format!("B {e}")))?;
-    let n: usize = parts[2].trim().parse().map_err(|_| {
-        fail(format!(
-            "N `{}` is not a whole number of points (expected A:B:N)",
-            parts[2].trim()
-        ))
-    })?;
-    if n == 0 {
-        return Err(fail("N must be at least 1".into()));
-    }
+    let form = format!(
+        "A:B:N (from, to, number of points), e.g. {}",
+        unit.example()
+    );
+    let (from, to, n) =
+        units::parse_range(text, &form, &|t| unit.value(t).map_err(|e| e.to_string()))
+            .map_err(|why| OptionError::new(option, text, why))?;
     Ok(Range { from, to, n })
 }
 
