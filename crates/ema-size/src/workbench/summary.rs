@@ -5,7 +5,8 @@
 use super::scenario::Scenario;
 use super::target::Target;
 use crate::analysis::{Run, StepFigures, step_figures};
-use crate::sizing::outcome::{Relation, Unmet, judge};
+use crate::sizing::outcome::{Check, Relation, Unmet, judge};
+use crate::sizing::verify::{MAX_RATE_CHECK, response_checks};
 use ema::model::variables::{Outputs, VARIABLES};
 
 /// One line of the summary.
@@ -21,6 +22,17 @@ pub struct Row {
 }
 
 impl Row {
+    /// The row of check `c` (judged against its limit) in `group`.
+    pub fn judged(group: &'static str, c: &Check) -> Row {
+        Row {
+            group,
+            name: c.name.clone(),
+            value: c.value,
+            unit: c.unit.clone(),
+            limit: Some((c.relation, c.limit)),
+        }
+    }
+
     /// Margin relative to the limit (positive = inside).
     pub fn margin(&self) -> Option<f64> {
         self.limit.map(|(rel, lim)| judge(self.value, rel, lim).1)
@@ -95,53 +107,36 @@ pub fn summarise(target: &Target, scenario: &Scenario, run: &Run) -> Summary {
     let mut rows = Vec::new();
     let theta = run.series(|o| o.theta);
     let rate = run.series(|o| o.theta_dot);
+    // max |theta_dot| over the run, as the step figures take it
+    let max_rate = rate.iter().map(|w| w.abs()).fold(0.0, f64::max);
     if let Some(step) = scenario.command.step_value().filter(|s| *s != theta[0]) {
-        // a response that does not move has no figures: they are NaN, which fails every limit
+        // a response that does not move has no step figures: they are NaN, which fails every
+        // limit; its rate is still what it is
         let f = step_figures(run, theta[0], step).unwrap_or(StepFigures {
             final_value: f64::NAN,
             settling_time: f64::NAN,
             overshoot: f64::NAN,
             steady_state_error: f64::NAN,
-            max_rate: f64::NAN,
+            max_rate,
             avg_rate: f64::NAN,
         });
+        // the requirements of [response] judged as the sizing's verification judges them
+        // (one set of checks: sizing::verify::response_checks)
+        rows.extend(
+            response_checks(req, &f)
+                .iter()
+                .map(|c| Row::judged("response", c)),
+        );
+    } else {
+        // no step to judge: the rate limit still holds over the run
         rows.push(row(
             "response",
-            "settling time (2 %)",
-            f.settling_time,
-            "s",
-            Some((Relation::AtMost, req.settling_time)),
-        ));
-        rows.push(row(
-            "response",
-            "overshoot",
-            100.0 * f.overshoot,
-            "%",
-            Some((Relation::Below, 100.0 * req.overshoot)),
-        ));
-        rows.push(row(
-            "response",
-            "steady-state error",
-            100.0 * f.steady_state_error,
-            "%",
-            Some((Relation::Below, 100.0 * req.steady_state_error)),
-        ));
-        rows.push(row(
-            "response",
-            "15-85 % average rate",
-            f.avg_rate.to_degrees(),
+            MAX_RATE_CHECK,
+            max_rate.to_degrees(),
             "deg/s",
-            Some((Relation::AtLeast, req.avg_rate.to_degrees())),
+            Some((Relation::AtMost, req.max_rate.to_degrees())),
         ));
     }
-    let max_rate = rate.iter().map(|w| w.abs()).fold(0.0, f64::max);
-    rows.push(row(
-        "response",
-        "max deflection rate",
-        max_rate.to_degrees(),
-        "deg/s",
-        Some((Relation::AtMost, req.max_rate.to_degrees())),
-    ));
     for r in &target.ratings {
         let vr = VARIABLES
             .iter()
