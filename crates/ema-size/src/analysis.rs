@@ -68,6 +68,12 @@ pub fn step_inputs(theta_ref: f64, hinge_moment: f64) -> Inputs {
 
 pub use step_response::{FigureError, StepFigures};
 
+/// A simulation of the model that could not complete: the model's own message (the FMU
+/// contract's text, as an importer would log it).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the simulation failed: {0}")]
+pub struct SimulationError(pub String);
+
 /// The step figures of ema-brief §6.1 ([`step_response`]) of the surface angle in `run`, for a
 /// step of the command from `theta0` to `theta_ref` (rad).
 pub fn step_figures(run: &Run, theta0: f64, theta_ref: f64) -> Result<StepFigures, FigureError> {

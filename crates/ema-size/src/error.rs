@@ -40,39 +40,11 @@ pub const EXIT_FAILS: u8 = 3;
 /// A sweep stopped by Ctrl-C (the finished rows are written): the shell's 128 + SIGINT.
 pub const EXIT_INTERRUPTED: u8 = 130;
 
-/// Declares a layer's error that carries the message the layer composed (naming its file,
-/// line or option), with `From<String>` and `From<&str>`: for layers whose failures are one
-/// kind (a shard file, a CSV to compare, an FMU's documentation).
-macro_rules! message_error {
-    ($(#[$meta:meta])* $name:ident) => {
-        $(#[$meta])*
-        #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-        #[error("{0}")]
-        pub struct $name(pub String);
-
-        impl From<String> for $name {
-            fn from(message: String) -> $name {
-                $name(message)
-            }
-        }
-
-        impl From<&str> for $name {
-            fn from(message: &str) -> $name {
-                $name(message.to_string())
-            }
-        }
-    };
-}
-pub(crate) use message_error;
-
 /// A file that cannot be read or written (the foundation's, `ema_base::IoError`).
 pub use ema_base::IoError;
 
-/// A simulation of the model that could not complete: the model's own message (the FMU
-/// contract's text, as an importer would log it).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the simulation failed: {0}")]
-pub struct SimulationError(pub String);
+/// A simulation of the model that could not complete (`analysis`'s).
+pub use crate::analysis::SimulationError;
 
 /// Any failure of an `ema-size` command.
 #[derive(Debug, thiserror::Error)]
@@ -133,8 +105,8 @@ impl Error {
             | Error::Compare(_)
             | Error::Freq(FreqError::Spec(_)) => EXIT_INPUT,
             Error::Freq(FreqError::Simulation(_)) => EXIT_FAILS,
-            Error::Target(e) => e.exit_code(),
-            Error::Sizing(e) => e.exit_code(),
+            Error::Target(TargetError::Sizing(e)) | Error::Sizing(e) => sizing_exit(e),
+            Error::Target(_) => EXIT_INPUT,
             Error::Verification(_) | Error::Simulation(_) => EXIT_FAILS,
             Error::Package(_)
             | Error::Report(_)
@@ -143,6 +115,15 @@ impl Error {
             | Error::Internal(_) => EXIT_INTERNAL,
             Error::Interrupted(_) => EXIT_INTERRUPTED,
         }
+    }
+}
+
+/// The exit code of a sizing error: 2 for an input the sizing cannot use, 3 for a physical
+/// cause of the closed list or a simulation that could not complete.
+pub fn sizing_exit(e: &SizingError) -> u8 {
+    match e {
+        SizingError::Input(_) => EXIT_INPUT,
+        SizingError::Infeasible { .. } | SizingError::Simulation(_) => EXIT_FAILS,
     }
 }
 

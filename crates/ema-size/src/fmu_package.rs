@@ -9,11 +9,11 @@
 //! Before an FMU is written, the design is refused when the model would refuse it at
 //! `fmi2Instantiate`/`fmi2ExitInitializationMode` ([`EmaModel::check_design`]).
 
-use crate::error::IoError;
 use crate::requirements::{self, InputError, Requirements};
 use ema::model::EmaModel;
 use ema::model::ema::{DESIGN_FILE, value_text};
 use ema::model::variables::{self, GUID, MODEL_DESCRIPTION_TEMPLATE, Parameters};
+use ema_base::IoError;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

@@ -5,6 +5,7 @@
 //! - [`catalog`], [`requirements`]: the inputs of sizing (component data and fits, the case).
 //! - [`sizing`]: the sizing pipeline, its modules the method's stages in order.
 //! - [`analysis`]: in-process simulation and step-response figures.
+//! - [`frequency`]: the small-signal frequency response, measured by sine dwells.
 //! - [`fmu_package`]: stamping a design into an FMU.
 //! - [`report`]: what a sizing run writes (report.md, report.json, plots).
 //! - [`workbench`]: simulate, sweep and frequency response of an actuator.
@@ -26,6 +27,7 @@ pub mod compare;
 pub mod error;
 pub mod exchange;
 pub mod fmu_package;
+pub mod frequency;
 pub mod report;
 pub mod run;
 pub mod sizing;

@@ -228,10 +228,10 @@ struct FreqArgs {
     /// A stamped EMA FMU, a sizing report.json, or a requirements file (sized first).
     target: PathBuf,
     /// Command amplitude (e.g. 1deg).
-    #[arg(long, value_name = "ANGLE", default_value = "1deg")]
+    #[arg(long, value_name = "ANGLE", default_value = ema_size::workbench::freq::DEFAULT_AMPLITUDE)]
     amplitude: String,
     /// Frequencies A:B:N, log-spaced (Hz).
-    #[arg(long, value_name = "A:B:N", default_value = "0.1:20:30")]
+    #[arg(long, value_name = "A:B:N", default_value = ema_size::workbench::freq::DEFAULT_FREQUENCIES)]
     frequencies: String,
     /// Output folder.
     #[arg(long, value_name = "DIR")]

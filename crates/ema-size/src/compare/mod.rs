@@ -23,7 +23,7 @@ use crate::report::chart::{Figure, Line, PALETTE, Panel, write_figure};
 use std::path::{Path, PathBuf};
 use tube::{Size, Tube};
 
-crate::error::message_error!(
+ema_base::message_error!(
     /// A CSV that cannot be compared, or a comparison that cannot be made: the message names
     /// the file, line and column (bad input, exit code 2).
     CompareError
@@ -304,7 +304,7 @@ fn intervals(j: &Judged) -> Vec<(f64, f64)> {
 
 /// A time as read, without the binary round-off of a product like 410 × 0.001 (9 figures).
 fn time(t: f64) -> String {
-    crate::report::format::sig_trim(t, 9)
+    ema_base::format::sig_trim(t, 9)
 }
 
 /// What `compare` prints: one line per variable, then for each that leaves the tube its

@@ -17,9 +17,9 @@
 //!   case file's keys with their comments, and the sizing's own rules.
 
 use super::{Actuator, ExchangeError, FmuContents, Origin};
-use crate::report::format::{sig, sig_trim, url_label};
 use ema::model::ema::value_text;
 use ema::model::variables::{Parameters, VARIABLES, by_name};
+use ema_base::format::{sig, sig_trim, url_label};
 use fmi_export::contract::{Causality, VarType, Variability};
 use quick_xml::Writer;
 use quick_xml::events::{BytesEnd, BytesStart, BytesText, Event};
@@ -424,7 +424,7 @@ fn verification(p: &mut Page, a: &Actuator) -> io::Result<()> {
                 num(format!("{} {}", sig(c.value, 4), c.unit)),
                 num(format!(
                     "{} {} {}",
-                    crate::report::format::relation(c.relation),
+                    ema_base::format::relation(c.relation),
                     sig(c.limit, 4),
                     c.unit
                 )),

@@ -12,7 +12,7 @@ pub mod docs;
 pub mod icon;
 pub mod ssp;
 
-crate::error::message_error!(
+ema_base::message_error!(
     /// The documentation, icon or SSP package of an FMU could not be made: what failed, and
     /// why (an internal failure, exit code 1: the inputs were checked before).
     ExchangeError
@@ -34,8 +34,8 @@ exchange_error_from!(
     crate::catalog::fit::FitError,
     crate::catalog::CatalogError,
     crate::sizing::SizingError,
-    crate::error::SimulationError,
-    crate::error::IoError,
+    crate::analysis::SimulationError,
+    ema_base::IoError,
     crate::fmu_package::PackageError
 );
 
@@ -208,14 +208,14 @@ impl SizedFiles {
 pub fn remove_stale(
     dir: &Path,
     written: Option<SizedFiles>,
-) -> Result<Vec<PathBuf>, crate::error::IoError> {
+) -> Result<Vec<PathBuf>, ema_base::IoError> {
     let mut removed = Vec::new();
     for files in SizedFiles::ALL {
         for name in [files.fmu, files.ssp] {
             let path = dir.join(name);
             let kept = written.is_some_and(|w| w.fmu == name || w.ssp == name);
             if !kept && path.is_file() {
-                std::fs::remove_file(&path).map_err(crate::error::IoError::at(&path))?;
+                std::fs::remove_file(&path).map_err(ema_base::IoError::at(&path))?;
                 removed.push(path);
             }
         }

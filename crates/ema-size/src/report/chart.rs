@@ -16,7 +16,7 @@
 
 use super::ReportError;
 use super::format::sig_trim;
-use crate::error::IoError;
+use ema_base::IoError;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;

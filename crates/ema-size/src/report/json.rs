@@ -3,8 +3,8 @@
 //! which), non-finite numbers as `null` (read back as NaN), a `schema_version`.
 
 use super::{X_NAMES, design_vector};
+use crate::analysis::SimulationError;
 use crate::catalog::GearType;
-use crate::error::SimulationError;
 use crate::requirements::tolerances::{Distribution, Tolerance, Toleranced};
 use crate::requirements::{Direction, Envelope, Feedback, Requirements, SmallSignal};
 use crate::sizing::outcome::{

@@ -32,11 +32,11 @@ pub use json::report_json;
 pub use markdown::report_markdown;
 pub use plots::{PLOT_FILES, render_plots};
 
-use crate::error::IoError;
 use crate::requirements::Requirements;
 use crate::sizing::outcome::SizingOutcome;
 use chart::RenderError;
 use ema::model::variables::Parameters;
+use ema_base::IoError;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 

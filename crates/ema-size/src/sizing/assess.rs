@@ -84,8 +84,8 @@ impl Operating {
     pub fn describe(&self) -> String {
         format!(
             "{} °C, {} V",
-            crate::report::format::sig_trim(self.temperature - 273.15, 5),
-            crate::report::format::sig_trim(self.voltage, 5)
+            ema_base::format::sig_trim(self.temperature - 273.15, 5),
+            ema_base::format::sig_trim(self.voltage, 5)
         )
     }
 }

@@ -33,10 +33,10 @@ pub mod snap;
 pub mod stamp;
 pub mod verify;
 
+use crate::analysis::SimulationError;
 use crate::catalog::fit::Fits;
 use crate::catalog::winding::Rewinding;
 use crate::catalog::{Catalogs, GearType};
-use crate::error::SimulationError;
 use crate::requirements::Requirements;
 use optimize::{Bounds, Problem};
 use outcome::{Component, ComponentKind, Design, NotSized, Scope, SizingOutcome, SnapPenalty};
@@ -99,15 +99,6 @@ pub enum SizingError {
     /// A candidate's verification run could not complete (exit code 3).
     #[error(transparent)]
     Simulation(#[from] SimulationError),
-}
-
-impl SizingError {
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            SizingError::Input(_) => crate::error::EXIT_INPUT,
-            SizingError::Infeasible { .. } | SizingError::Simulation(_) => crate::error::EXIT_FAILS,
-        }
-    }
 }
 
 /// Real combinations tried in order of objective until one passes verification.
@@ -727,7 +718,7 @@ pub fn size_in(
 /// first type infeasible, the detail each type's cause, constraint and detail), else
 /// [`SizingError::Simulation`] naming each type's failure.
 pub fn every_gear_type_fails(not_sized: &[NotSized]) -> SizingError {
-    use crate::error::SimulationError;
+    use crate::analysis::SimulationError;
     // the distinct reasons, in the case's order, each with its gear types
     let mut groups: Vec<(&SizingError, Vec<String>)> = Vec::new();
     for n in not_sized {

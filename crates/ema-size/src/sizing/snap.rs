@@ -20,7 +20,7 @@ use super::outcome::Scope;
 use super::screw::Screw;
 use super::{Cause, SizingError};
 use crate::catalog::{Catalogs, GearType};
-use crate::report::format::sig_trim;
+use ema_base::format::sig_trim;
 
 /// How many of the best combinations are kept.
 pub const KEPT: usize = 8;

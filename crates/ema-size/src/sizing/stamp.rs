@@ -214,7 +214,7 @@ pub fn design_parameters(req: &Requirements, c: &Candidate) -> Result<Parameters
 /// model's message, and the design it refuses). Every catalogue item within the model's ranges
 /// gives none (the ranges of modelDescription/EMA.xml are physical limits).
 fn refused(p: &Parameters, why: String) -> SizingError {
-    SizingError::Simulation(crate::error::SimulationError(format!(
+    SizingError::Simulation(crate::analysis::SimulationError(format!(
         "the FMU refuses the stamped design (screw lead {} m, module {} m, {}/{} teeth, motor          {} N.m): {why}",
         p.screw_lead, p.gear_module, p.pinion_teeth, p.gear_teeth, p.motor_stall_torque
     )))
@@ -282,7 +282,7 @@ fn stops(req: &Requirements, p: &mut Parameters) -> Result<(), SizingError> {
 /// it (the stamper says they keep the baseline's value).
 pub fn sources(design: &super::outcome::Design, case: &Requirements) -> Vec<(String, String)> {
     use super::outcome::ComponentKind as Kind;
-    let sig = |x: f64| crate::report::format::sig_trim(x, 4);
+    let sig = |x: f64| ema_base::format::sig_trim(x, 4);
     let part = |kind: Kind| {
         design
             .components

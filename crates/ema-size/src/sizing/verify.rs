@@ -21,25 +21,26 @@
 //! every one does.
 
 use super::snap::Candidate;
+use crate::analysis::SimulationError;
 use crate::analysis::{Run, StepFigures, simulate, step_figures};
-use crate::error::SimulationError;
+use crate::frequency::{self, FreqSpec};
 use crate::requirements::{Condition, Requirements};
 use crate::sizing::outcome::{
     Check, ConditionResult, FrequencyPoint, FrequencyResult, Relation, Scope, SmallSignalResult,
     SmallStep, Verification,
 };
-use crate::workbench::freq::{self, FreqSpec};
 use ema::model::variables::{Inputs, Outputs, Parameters};
 use rayon::prelude::*;
 
 /// Communication step of the verification run (s).
 pub const STEP: f64 = 1e-3;
-/// Frequencies of the verification's frequency response (Hz, `A:B:N` log-spaced, 12 % apart):
+/// Frequencies of the verification's frequency response (Hz: from, to, number of log-spaced
+/// points, 12 % apart):
 /// from 0.5 Hz, where the gain of the servos here is within 0.2 dB of 0 dB, to 20 Hz (−25 dB).
 /// Coarser at the low end than `ema-size freq`'s default, whose 0.1 Hz dwell alone lasts 40 s
 /// simulated; a grid point can miss a sharp peak by some tenths of a dB (the baseline's
 /// 3.12 dB at 3.2 Hz reads 2.89 dB on a 17 % grid).
-pub const FREQUENCIES: &str = "0.5:20:33";
+pub const FREQUENCIES: (f64, f64, usize) = (0.5, 20.0, 33);
 /// The end of a small step's run over which a sustained oscillation is measured (s).
 /// Engineering choice: several periods of the slowest backlash/friction cycle seen on the
 /// model (tens of ms), short enough to be past the step's settling.
@@ -234,8 +235,8 @@ fn small_step(
 ) -> Result<SmallStep, SimulationError> {
     let name = format!(
         "{}° step from {}°",
-        crate::report::format::sig_trim(amplitude.to_degrees(), 4),
-        crate::report::format::sig_trim(start.to_degrees(), 4)
+        ema_base::format::sig_trim(amplitude.to_degrees(), 4),
+        ema_base::format::sig_trim(start.to_degrees(), 4)
     );
     let run = small_step_run(req, params, start, amplitude)
         .map_err(|e| SimulationError(format!("the {name}: {e}")))?;
@@ -290,13 +291,13 @@ pub fn frequency(
 ) -> Result<FrequencyResult, SimulationError> {
     let spec = FreqSpec {
         amplitude: req.small_signal.frequency_amplitude,
-        frequencies: freq::parse_frequencies(FREQUENCIES).expect("the grid parses"),
+        frequencies: frequency::log_spaced(FREQUENCIES.0, FREQUENCIES.1, FREQUENCIES.2),
     };
-    let r = freq::response(params, req, &spec, 0.0).map_err(|e| match e {
-        freq::FreqError::Simulation(s) => {
+    let r = frequency::response(params, req, &spec, 0.0).map_err(|e| match e {
+        frequency::FreqError::Simulation(s) => {
             SimulationError(format!("the frequency response: {}", s.0))
         }
-        freq::FreqError::Spec(o) => SimulationError(format!("the frequency response: {o}")),
+        frequency::FreqError::Spec(o) => SimulationError(format!("the frequency response: {o}")),
     })?;
     let points: Vec<FrequencyPoint> = r
         .points

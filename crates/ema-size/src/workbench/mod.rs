@@ -13,31 +13,13 @@ pub mod sweep;
 pub mod target;
 
 use crate::analysis::Run;
-use crate::error::IoError;
 use ema::model::variables::VARIABLES;
+use ema_base::IoError;
 use fmi_export::contract::Causality;
 use std::path::{Path, PathBuf};
 
-/// A workbench option whose value cannot be used: the option, the value as given, and what
-/// was expected (exit code 2).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{option} {value}: {problem}")]
-pub struct OptionError {
-    /// e.g. "--temperature".
-    pub option: String,
-    pub value: String,
-    pub problem: String,
-}
-
-impl OptionError {
-    pub fn new(option: &str, value: &str, problem: impl std::fmt::Display) -> OptionError {
-        OptionError {
-            option: option.to_string(),
-            value: value.to_string(),
-            problem: problem.to_string(),
-        }
-    }
-}
+/// An option value that cannot be used (the foundation's, `ema_base::OptionError`).
+pub use ema_base::OptionError;
 
 /// A signal (`--command`, `--load`) that cannot be used: a bad spec, or a CSV profile that
 /// cannot be read (its file, line and column).

@@ -2,8 +2,8 @@
 
 use super::signals::Signal;
 use super::target::Target;
+use crate::analysis::SimulationError;
 use crate::analysis::{Run, simulate};
-use crate::error::SimulationError;
 use ema::model::variables::{Inputs, Parameters};
 
 /// Communication step of workbench runs (s), as the case study.

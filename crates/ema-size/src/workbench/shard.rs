@@ -22,10 +22,11 @@
 
 use super::summary::{Row, Summary};
 use super::sweep::{AMPLITUDE, Condition, LOAD_FRACTION, SweepRow, TEMPERATURE, VOLTAGE};
-use crate::error::{IoError, SimulationError};
+use crate::analysis::SimulationError;
 use crate::requirements::tolerances::Toleranced;
 use crate::sizing::outcome::Relation;
 use ema::model::variables::VARIABLES;
+use ema_base::IoError;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::io::Write;
@@ -35,7 +36,7 @@ use std::path::{Path, PathBuf};
 /// come from (`case`), relations as `<=`, `<`, `>=`.
 pub const FORMAT: &str = "ema-size shard 2";
 
-crate::error::message_error!(
+ema_base::message_error!(
     /// A shard option or shard file that cannot be used: the message names the file (or
     /// `--shard`) and what is wrong (bad input, exit code 2).
     ShardError

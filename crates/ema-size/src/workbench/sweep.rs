@@ -19,10 +19,11 @@ use super::scenario::Scenario;
 use super::signals::Signal;
 use super::summary::{Row, Summary, summarise};
 use super::target::Target;
-use crate::error::{IoError, SimulationError};
+use crate::analysis::SimulationError;
 use crate::report::ReportError;
 use crate::report::chart::{Figure, Line, PALETTE, Panel, write_figure};
 use crate::units::{self, Dimension, UnitError};
+use ema_base::IoError;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -617,7 +618,7 @@ fn figure(result: &SweepResult, names: &[&'static str], column: &str, proto: &Ro
         {
             let label = format!(
                 "limit {rel} {} {}",
-                crate::report::format::sig_trim(lim, 4),
+                ema_base::format::sig_trim(lim, 4),
                 proto.unit
             );
             lines.push(Line::limit(
@@ -713,7 +714,7 @@ fn failures_markdown(result: &SweepResult, cols: &[(String, Row)]) -> String {
     if result.interrupted {
         out += "\n**The sweep was interrupted**: only the conditions that finished are included.\n";
     }
-    let fmt = |v: f64| crate::report::format::sig_trim(v, 4);
+    let fmt = |v: f64| ema_base::format::sig_trim(v, 4);
     out += "\n## By requirement\n\n| quantity | limit | failing conditions | worst value | worst margin | worst condition |\n|---|---|---|---|---|---|\n";
     for (column, proto) in cols.iter().filter(|(_, p)| p.limit.is_some()) {
         let fails: Vec<(&SweepRow, &Row)> = failing

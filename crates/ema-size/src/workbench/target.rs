@@ -12,7 +12,6 @@
 
 use crate::catalog::fit::{self, FitError};
 use crate::catalog::{CatalogError, Catalogs};
-use crate::error::IoError;
 use crate::fmu_package::{CASE_FILE, ComponentRating, RATINGS_FILE};
 use crate::report::json::{Report, ReportReadError};
 use crate::requirements::{self, InputError, Requirements};
@@ -20,6 +19,7 @@ use crate::sizing::SizingError;
 use crate::sizing::outcome::Component;
 use ema::model::EmaModel;
 use ema::model::variables::{GUID, Parameters};
+use ema_base::IoError;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -128,15 +128,6 @@ pub enum TargetError {
     /// A case file target that cannot be sized.
     #[error(transparent)]
     Sizing(#[from] SizingError),
-}
-
-impl TargetError {
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            TargetError::Sizing(e) => e.exit_code(),
-            _ => crate::error::EXIT_INPUT,
-        }
-    }
 }
 
 /// Loads a target by its extension: `.fmu`, `.json` (a sizing report) or `.toml` (a case).

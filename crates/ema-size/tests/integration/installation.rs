@@ -64,7 +64,11 @@ fn installation_exit(req: &Requirements) -> (String, String) {
     else {
         panic!("{e:?}")
     };
-    assert_eq!((*cause, e.exit_code()), (Cause::Installation, 3), "{e}");
+    assert_eq!(
+        (*cause, ema_size::error::sizing_exit(&e)),
+        (Cause::Installation, 3),
+        "{e}"
+    );
     (constraint.clone(), detail.clone())
 }
 

@@ -12,6 +12,7 @@ mod common;
 mod compare;
 mod exchange;
 mod installation;
+mod layers;
 mod model_case;
 mod montecarlo;
 mod pareto;
