@@ -1,6 +1,7 @@
-"""The README's quick start runs as written: its shell block (write a case with `ema-size init`,
-size it, simulate the stamped FMU) and then its Python block (the FMU through fmpy), in a fresh
-folder. The build and the editor lines are the reader's; `ema-size` is the built binary."""
+"""The documents' snippets run as written: the README's quick start (its shell block: write a
+case with `ema-size init`, size it, simulate the stamped FMU; then its Python block: the FMU
+through fmpy), in a fresh folder, and docs/fmu.md's fmpy example on a stamped rudder FMU. The
+build and the editor lines are the reader's; `ema-size` is the built binary."""
 from __future__ import annotations
 
 import re
@@ -11,6 +12,7 @@ import sys
 from conftest import REPO, ema_size_exe
 
 README = REPO / "README.md"
+FMU_DOC = REPO / "docs" / "fmu.md"
 
 
 def quick_start() -> tuple[list[str], str]:
@@ -46,3 +48,21 @@ def test_the_quick_start_writes_sizes_simulates_and_loads_in_fmpy(tmp_path):
     # the aileron template's 20 deg step, held at 1 s within its 1 % steady-state error
     deflection = float(re.search(r"deflection at 1 s: ([-\d.]+) deg", done.stdout).group(1))
     assert abs(deflection - 20.0) < 0.2, done.stdout
+
+
+def test_the_fmpy_example_of_the_fmu_document_runs_and_prints_the_rudder_s_step(sized, tmp_path):
+    text = FMU_DOC.read_text()
+    section = text.split("## Load it in fmpy", 1)[1].split("\n## ", 1)[0]
+    python = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    assert 'fmu = "out/rudder/EMA.fmu"' in python, "the example loads the rudder of ./dev run"
+    (tmp_path / "out" / "rudder").mkdir(parents=True)
+    (tmp_path / "out" / "rudder" / "EMA.fmu").write_bytes((sized / "EMA.fmu").read_bytes())
+    done = subprocess.run([sys.executable, "-c", python], cwd=tmp_path, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    final = float(re.search(r"final deflection ([-\d.]+) deg", done.stdout).group(1))
+    residual = float(re.search(r"energy residual ([-\d.e+]+) J", done.stdout).group(1))
+    # the rudder's 30 deg step against its 3050 N.m, settled within the 1 % error, and a bond
+    # graph whose energy balance closes
+    assert abs(final - 30.0) < 0.3, done.stdout
+    assert residual < 1.0, done.stdout
