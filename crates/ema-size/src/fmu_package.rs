@@ -342,6 +342,9 @@ pub enum PackageError {
     Case(#[from] InputError),
     #[error(transparent)]
     Io(#[from] IoError),
+    /// An entry added twice to an assembled FMU.
+    #[error("the FMU already holds {0}")]
+    Duplicate(String),
     #[error("{}: {source}", .path.display())]
     Zip {
         path: PathBuf,
@@ -392,7 +395,8 @@ pub fn write_fmu(
 }
 
 /// [`write_fmu`] in the standard of `version`, the model description's comments those of
-/// `provenance` for a sized design (`None`: the template's, which describe the baseline).
+/// `provenance` for a sized design (`None`: the template's, which describe the baseline):
+/// [`FmuArchive::assemble`] then [`FmuArchive::write`].
 pub fn write_fmu_as(
     path: &Path,
     params: &Parameters,
@@ -401,57 +405,114 @@ pub fn write_fmu_as(
     version: FmiVersion,
     provenance: Option<&Provenance>,
 ) -> Result<(), PackageError> {
-    // refuse a case the workbench could not read back, and a design the binary would
-    // refuse at instantiation
-    requirements::parse(case, &format!("resources/{CASE_FILE}"))?;
-    EmaModel::check_design(params).map_err(PackageError::Design)?;
-    let check = EmaModel::with_parameters(params.clone());
-    let ratings = match provenance {
-        Some(p) => p.ratings.clone(),
-        None => component_ratings(params, &[]),
-    };
-    let binary = std::fs::read(library).map_err(IoError::at(library))?;
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(IoError::at(dir))?;
-    }
-    let file = std::fs::File::create(path).map_err(IoError::at(path))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
-    let zip_error = |source| PackageError::Zip {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut add = |name: &str, bytes: &[u8]| -> Result<(), PackageError> {
-        zip.start_file(name, opts).map_err(zip_error)?;
-        zip.write_all(bytes).map_err(IoError::at(path))?;
-        Ok(())
-    };
-    add(
-        "modelDescription.xml",
-        model_description_as(params, version, provenance).as_bytes(),
-    )?;
-    add(&version.binary_path(), &binary)?;
-    add(
-        &format!("resources/{DESIGN_FILE}"),
-        check.design_file().as_bytes(),
-    )?;
-    add(&format!("resources/{CASE_FILE}"), case.as_bytes())?;
-    add(
-        &format!("resources/{RATINGS_FILE}"),
-        ratings_file(&ratings).as_bytes(),
-    )?;
-    zip.finish().map_err(zip_error)?;
-    // what an importer does with it, once: nothing is kept that an importer refuses
-    if let Err(message) = packaged::run(path, params, case) {
-        let _ = std::fs::remove_file(path);
-        return Err(PackageError::Refused {
-            path: path.to_path_buf(),
+    FmuArchive::assemble(params, case, library, version, provenance)?.write(path)
+}
+
+/// An FMU assembled in memory: every entry of the archive, written once by
+/// [`FmuArchive::write`]. Other layers add their entries before (the documentation page and
+/// the icon: `exchange::document`).
+#[derive(Debug, Clone)]
+pub struct FmuArchive {
+    /// (path in the archive, contents), in archive order.
+    entries: Vec<(String, Vec<u8>)>,
+    params: Parameters,
+    case: String,
+    library: PathBuf,
+}
+
+impl FmuArchive {
+    /// The FMU of design `params` for the case file `case` (`resources/case.toml`), with the
+    /// binary `library`, in the standard of `version`, its model description's comments those
+    /// of `provenance` (`None`: the template's). Refuses a case the workbench could not read
+    /// back and a design the binary would refuse at instantiation.
+    pub fn assemble(
+        params: &Parameters,
+        case: &str,
+        library: &Path,
+        version: FmiVersion,
+        provenance: Option<&Provenance>,
+    ) -> Result<FmuArchive, PackageError> {
+        requirements::parse(case, &format!("resources/{CASE_FILE}"))?;
+        EmaModel::check_design(params).map_err(PackageError::Design)?;
+        let check = EmaModel::with_parameters(params.clone());
+        let ratings = match provenance {
+            Some(p) => p.ratings.clone(),
+            None => component_ratings(params, &[]),
+        };
+        let binary = std::fs::read(library).map_err(IoError::at(library))?;
+        let entries = vec![
+            (
+                "modelDescription.xml".to_string(),
+                model_description_as(params, version, provenance).into_bytes(),
+            ),
+            (version.binary_path(), binary),
+            (
+                format!("resources/{DESIGN_FILE}"),
+                check.design_file().into_bytes(),
+            ),
+            (format!("resources/{CASE_FILE}"), case.as_bytes().to_vec()),
+            (
+                format!("resources/{RATINGS_FILE}"),
+                ratings_file(&ratings).into_bytes(),
+            ),
+        ];
+        Ok(FmuArchive {
+            entries,
+            params: params.clone(),
+            case: case.to_string(),
             library: library.to_path_buf(),
-            message,
-        });
+        })
     }
-    Ok(())
+
+    /// `modelDescription.xml` as the archive holds it.
+    pub fn model_description(&self) -> &str {
+        let (_, bytes) = &self.entries[0];
+        std::str::from_utf8(bytes).expect("the model description is text")
+    }
+
+    /// The paths of the archive's entries, in archive order.
+    pub fn file_names(&self) -> Vec<String> {
+        self.entries.iter().map(|(n, _)| n.clone()).collect()
+    }
+
+    /// Adds an entry; a path the archive already holds is refused.
+    pub fn add(&mut self, name: &str, bytes: Vec<u8>) -> Result<(), PackageError> {
+        if self.entries.iter().any(|(n, _)| n == name) {
+            return Err(PackageError::Duplicate(name.to_string()));
+        }
+        self.entries.push((name.to_string(), bytes));
+        Ok(())
+    }
+
+    /// Writes the archive to `path` and runs it as an importer does ([`packaged::run`]):
+    /// nothing is kept that an importer refuses.
+    pub fn write(&self, path: &Path) -> Result<(), PackageError> {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(IoError::at(dir))?;
+        }
+        let file = std::fs::File::create(path).map_err(IoError::at(path))?;
+        let mut zip = zip::ZipWriter::new(file);
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
+        let zip_error = |source| PackageError::Zip {
+            path: path.to_path_buf(),
+            source,
+        };
+        for (name, bytes) in &self.entries {
+            zip.start_file(name.as_str(), opts).map_err(zip_error)?;
+            zip.write_all(bytes).map_err(IoError::at(path))?;
+        }
+        zip.finish().map_err(zip_error)?;
+        if let Err(message) = packaged::run(path, &self.params, &self.case) {
+            let _ = std::fs::remove_file(path);
+            return Err(PackageError::Refused {
+                path: path.to_path_buf(),
+                library: self.library.clone(),
+                message,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Running a written FMU as an importer does: unpacked into a scratch folder, its binary
@@ -696,30 +757,6 @@ pub mod packaged {
         }
         Ok(())
     }
-}
-
-/// Adds `files` (path in the archive, contents) to the FMU at `path`, keeping every entry it
-/// holds; a path it already has is refused.
-pub fn add_files(path: &Path, files: &[(&str, &[u8])]) -> Result<(), PackageError> {
-    let file = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .open(path)
-        .map_err(IoError::at(path))?;
-    let zip_error = |source| PackageError::Zip {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut zip = zip::ZipWriter::new_append(file).map_err(zip_error)?;
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
-    for (name, bytes) in files {
-        zip.start_file(*name, opts).map_err(zip_error)?;
-        zip.write_all(bytes)
-            .map_err(IoError::at(&path.join(name)))?;
-    }
-    zip.finish().map_err(zip_error)?;
-    Ok(())
 }
 
 #[cfg(test)]

@@ -737,9 +737,11 @@ fn export(
         &requirements::rudder(),
         "the rudder case embedded in ema-size (cases/rudder.toml, ema-brief §6)",
     );
-    fmu_package::write_fmu_as(output, &Parameters::default(), &case, &lib, version, None)?;
     let baseline = ema_size::exchange::baseline::actuator()?;
-    ema_size::exchange::document_fmu(output, &baseline)?;
+    let mut archive =
+        fmu_package::FmuArchive::assemble(&Parameters::default(), &case, &lib, version, None)?;
+    ema_size::exchange::document(&mut archive, &baseline)?;
+    archive.write(output)?;
     println!(
         "wrote {} (baseline rudder EMA, {})",
         output.display(),

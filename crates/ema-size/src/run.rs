@@ -121,21 +121,27 @@ pub fn size(options: &SizeOptions, say: &mut dyn FnMut(&str)) -> Result<Sized, E
         say,
     );
     if let Some(files) = files {
-        fmu_package::write_fmu_as(
-            &dir.join(files.fmu),
+        // the FMU assembled in memory with its documentation and icon, written once
+        let mut archive = fmu_package::FmuArchive::assemble(
             &chosen.params,
             &case_file,
             lib,
             options.version,
             Some(&fmu_package::Provenance::of(chosen, &outcome.case)),
         )?;
+        crate::exchange::document(
+            &mut archive,
+            &crate::exchange::sized_actuator(&outcome, case)?,
+        )?;
+        archive.write(&dir.join(files.fmu))?;
     }
     let mut written = crate::report::write_reports(&dir, &outcome, files.map(|f| f.fmu))?;
     let csv = dir.join("verification.csv");
     crate::workbench::write_csv(&csv, &chosen.run)?;
     written.push(csv);
     if let Some(files) = files {
-        let (packaged, note) = crate::exchange::package_sized(&dir, &outcome, case, files)?;
+        let (packaged, note) =
+            crate::exchange::ssp_of_sized(&dir, &outcome, files, options.version)?;
         written.extend(packaged);
         if let Some(note) = note {
             say(&note);

@@ -4,8 +4,8 @@
 //! it ([`ssp`]).
 //!
 //! Data flow one way: a sizing outcome (or the baseline, [`baseline`]) becomes an
-//! [`Actuator`]; [`document_fmu`] renders it ([`docs`], [`icon`]) into an FMU that
-//! [`crate::fmu_package::write_fmu`] wrote; [`ssp::write`] wraps a finished FMU.
+//! [`Actuator`]; [`document`] renders it ([`docs`], [`icon`]) into an FMU assembled in memory
+//! ([`FmuArchive`]) before it is written, once; [`ssp::write`] wraps a finished FMU.
 
 pub mod baseline;
 pub mod docs;
@@ -40,6 +40,7 @@ exchange_error_from!(
 );
 
 use crate::catalog::GearType;
+use crate::fmu_package::{FmiVersion, FmuArchive};
 use crate::requirements::Requirements;
 use crate::sizing::outcome::{Component, SizingOutcome, Verification};
 use ema::model::variables::Parameters;
@@ -153,18 +154,18 @@ fn fmi_version(contents: &FmuContents) -> Result<String, ExchangeError> {
     Ok(header.attribute("fmiVersion").unwrap_or("").to_string())
 }
 
-/// Adds `documentation/index.html` and the icon for `actuator` to the FMU at `fmu` (written
-/// by [`crate::fmu_package::write_fmu`]); the page's interface section is read from the FMU's
-/// own `modelDescription.xml` and file list, the icon goes where its FMI version puts it.
-pub fn document_fmu(fmu: &Path, actuator: &Actuator) -> Result<(), ExchangeError> {
-    let contents = FmuContents::read(fmu)?;
+/// Adds `documentation/index.html` and the icon for `actuator` to the FMU `archive` before it
+/// is written ([`crate::fmu_package::FmuArchive`]): the page's interface section is read from
+/// the archive's own `modelDescription.xml` and file list, the icon goes where its FMI version
+/// puts it.
+pub fn document(archive: &mut FmuArchive, actuator: &Actuator) -> Result<(), ExchangeError> {
+    let contents = FmuContents::of(archive);
     let html = docs::index_html(actuator, &contents)?;
     let png = icon::png(icon::ICON_SIZE)?;
     let icon = icon_path(&fmi_version(&contents)?);
-    Ok(crate::fmu_package::add_files(
-        fmu,
-        &[(DOCUMENTATION, html.as_bytes()), (icon, &png)],
-    )?)
+    archive.add(DOCUMENTATION, html.into_bytes())?;
+    archive.add(icon, png)?;
+    Ok(())
 }
 
 /// The files `ema-size size` writes for its chosen design beside the reports: the FMU and,
@@ -223,17 +224,12 @@ pub fn remove_stale(
     Ok(removed)
 }
 
-/// After `ema-size size` wrote `dir/<files.fmu>` for `outcome`: its documentation and icon,
-/// and `dir/<files.ssp>` when the FMU is an FMI 2.0 one (the SSP 1.0 components libcosim
-/// loads; for another FMI version the note says it was not written). `case_path` is the
-/// requirements file read (`None`: the embedded rudder case). Returns the files written and
-/// that note.
-pub fn package_sized(
-    dir: &Path,
+/// The sized design of `outcome` as the documentation describes it; `case_path` is the
+/// requirements file read (`None`: the embedded rudder case).
+pub fn sized_actuator(
     outcome: &SizingOutcome,
     case_path: Option<&Path>,
-    files: SizedFiles,
-) -> Result<(Vec<PathBuf>, Option<String>), ExchangeError> {
+) -> Result<Actuator, ExchangeError> {
     let case = match case_path {
         Some(path) => {
             let text =
@@ -242,20 +238,31 @@ pub fn package_sized(
         }
         None => CaseFile::rudder(),
     };
-    let fmu = dir.join(files.fmu);
-    document_fmu(&fmu, &Actuator::sized(outcome, case))?;
-    let version = fmi_version(&FmuContents::read(&fmu)?)?;
-    if version != "2.0" {
+    Ok(Actuator::sized(outcome, case))
+}
+
+/// After `ema-size size` wrote `dir/<files.fmu>` (of FMI `version`) for `outcome`: the SSP
+/// package `dir/<files.ssp>` around it when it is an FMI 2.0 FMU (the SSP 1.0 components
+/// libcosim loads; for another version the note says it was not written). Returns the files
+/// written and that note.
+pub fn ssp_of_sized(
+    dir: &Path,
+    outcome: &SizingOutcome,
+    files: SizedFiles,
+    version: FmiVersion,
+) -> Result<(Vec<PathBuf>, Option<String>), ExchangeError> {
+    if version != FmiVersion::Fmi2 {
         return Ok((
             Vec::new(),
             Some(format!(
-                "{} not written: the SSP package holds an FMI 2.0 FMU, this one is FMI {version}",
-                files.ssp
+                "{} not written: the SSP package holds an FMI 2.0 FMU, this one is {}",
+                files.ssp,
+                version.label()
             )),
         ));
     }
     let ssp_path = dir.join(files.ssp);
-    ssp::write(&ssp_path, &fmu, &outcome.case.name)?;
+    ssp::write(&ssp_path, &dir.join(files.fmu), &outcome.case.name)?;
     Ok((vec![ssp_path], None))
 }
 
@@ -269,6 +276,14 @@ pub struct FmuContents {
 }
 
 impl FmuContents {
+    /// What the assembled `archive` holds.
+    pub fn of(archive: &FmuArchive) -> FmuContents {
+        FmuContents {
+            model_description: archive.model_description().to_string(),
+            files: archive.file_names(),
+        }
+    }
+
     /// Reads the FMU archive at `fmu`.
     pub fn read(fmu: &Path) -> Result<FmuContents, ExchangeError> {
         let shown = fmu.display();
