@@ -5,11 +5,12 @@
 //! (arguments, requirements file, catalogues, CSV files to compare); 3 infeasible requirements
 //! or a design that fails verification (the message says which requirement and by how much),
 //! or a compared result that leaves its tube; 130 a sweep stopped by Ctrl-C (its finished
-//! rows are written). Each command returns a typed [`Error`], and [`Error::exit_code`]
-//! chooses the code by its type (`ema_size::error`); clap's own usage errors (an unknown
+//! rows are written). Each command returns a typed [`Error`], and [`exit::exit_code`]
+//! chooses the code by its type; clap's own usage errors (an unknown
 //! option, a quantity option that does not read) exit 2.
 
 mod cli_studies;
+mod exit;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use ema::model::variables::Parameters;
@@ -584,7 +585,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("ema-size: {e}");
-            ExitCode::from(e.exit_code())
+            ExitCode::from(exit::exit_code(&e))
         }
     }
 }

@@ -81,7 +81,10 @@ pub fn size(options: &SizeOptions, say: &mut dyn FnMut(&str)) -> Result<Sized, E
     let outcome = match sizing::size_in(&req, &cat, &fits, options.scope) {
         Ok(outcome) => outcome,
         Err(e) => {
-            if crate::error::sizing_exit(&e) == crate::error::EXIT_FAILS {
+            if matches!(
+                e,
+                sizing::SizingError::Infeasible { .. } | sizing::SizingError::Simulation(_)
+            ) {
                 let removed = remove_stale(&dir, None)?;
                 report_removed(&removed, "this run sizes no design", say);
                 if let Some(file) = write_infeasible(&dir, &req, &e, say)? {

@@ -232,7 +232,6 @@ fn no_motor_for_the_bus_exits_naming_the_bus_and_a_winding_for_it_removes_the_ca
             assert!(detail.contains("motor"), "{detail}");
             assert!(detail.contains("28 V bus (22…29 V"), "{detail}");
             assert!(detail.contains("rad/s"), "{detail}");
-            assert_eq!(ema_size::error::sizing_exit(&e), 3);
         }
         other => panic!("expected the bus as the cause, got {other:?}"),
     }

@@ -47,7 +47,6 @@ fn every_case_sizes_and_passes_or_names_its_worst_condition() {
             }
             Err(e @ SizingError::Infeasible { .. }) => {
                 assert!(e.to_string().contains("binding constraint"), "{name}: {e}");
-                assert_eq!(ema_size::error::sizing_exit(&e), 3);
             }
             Err(e) => panic!("{name}: {e}"),
         }

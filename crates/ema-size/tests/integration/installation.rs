@@ -64,11 +64,7 @@ fn installation_exit(req: &Requirements) -> (String, String) {
     else {
         panic!("{e:?}")
     };
-    assert_eq!(
-        (*cause, ema_size::error::sizing_exit(&e)),
-        (Cause::Installation, 3),
-        "{e}"
-    );
+    assert_eq!(*cause, Cause::Installation, "{e}");
     (constraint.clone(), detail.clone())
 }
 

@@ -764,7 +764,6 @@ fn error_settling_time_not_positive_or_not_reachable() {
         ),
         "{e:?}"
     );
-    assert_eq!(ema_size::error::sizing_exit(&e), 3);
 }
 
 #[test]

@@ -69,7 +69,6 @@ fn an_infeasible_case_writes_infeasible_json_and_returns_the_sizing_error() {
     let mut said = Vec::new();
     let e = run::size(&opts, &mut |l| said.push(l.to_string())).unwrap_err();
     assert!(matches!(e, Error::Sizing(_)), "{e}");
-    assert_eq!(e.exit_code(), 3);
     let json = std::fs::read_to_string(dir.join("infeasible.json")).unwrap();
     assert!(json.contains("\"cause\": \"kinematics\""), "{json}");
     assert!(

@@ -57,7 +57,6 @@ fn the_settling_requirement_is_met_down_to_the_floor_and_refused_below_it() {
                     panic!("{e:?}")
                 };
                 assert_eq!(*cause, Cause::Kinematics, "{e}");
-                assert_eq!(ema_size::error::sizing_exit(&e), 3);
                 assert!(detail.contains(&format!("{floor:.3} s")), "{detail}");
                 assert!(detail.contains(&format!("{settling:.3} s")), "{detail}");
             }

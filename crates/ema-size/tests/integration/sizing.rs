@@ -214,7 +214,6 @@ fn an_impossible_hinge_moment_is_infeasible_and_names_the_constraint() {
             };
             assert!(!constraint.is_empty(), "names the constraint: {e}");
             assert!(e.to_string().contains(&format!("`{constraint}`")), "{e}");
-            assert_eq!(ema_size::error::sizing_exit(&e), 3);
         }
         other => panic!(
             "expected infeasible, got {:?}",

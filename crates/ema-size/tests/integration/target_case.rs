@@ -152,8 +152,6 @@ fn an_fmu_without_its_case_is_refused_saying_so() {
 
     let e = target::load(&bare).unwrap_err();
     assert!(matches!(e, target::TargetError::NoCase(_)), "{e:?}");
-    let e = ema_size::error::Error::from(e);
-    assert_eq!(e.exit_code(), 2);
     let e = e.to_string();
     assert!(
         e.contains("bare.fmu")

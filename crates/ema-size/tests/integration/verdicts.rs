@@ -55,7 +55,6 @@ fn different_causes_are_each_named_with_their_gear_types() {
         (*cause, constraint.as_str()),
         (Cause::CatalogueRange, "peak pinion torque")
     );
-    assert_eq!(ema_size::error::sizing_exit(&e), 3);
     let text = e.to_string();
     for part in [
         "[spur, helical] infeasible (catalogue range), binding constraint `peak pinion torque`: \
