@@ -468,6 +468,7 @@ pub fn write_plots(
                         Line::curve("result", pts(&result.time, y), PALETTE[3]),
                     ],
                     log_x: false,
+                    ..Panel::default()
                 },
                 Panel {
                     title: format!("around the largest excursion, t = {} s", time(worst)),
@@ -475,6 +476,7 @@ pub fn write_plots(
                     y_label: y_label.clone(),
                     lines: zoom,
                     log_x: false,
+                    ..Panel::default()
                 },
                 Panel {
                     title: "distance outside the tube".into(),
@@ -482,6 +484,7 @@ pub fn write_plots(
                     y_label,
                     lines: vec![Line::curve("excursion", excursion, PALETTE[3])],
                     log_x: false,
+                    ..Panel::default()
                 },
             ],
         };

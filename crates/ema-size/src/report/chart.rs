@@ -5,9 +5,10 @@
 //! One rendering path: the figure is drawn as SVG with plotters' SVG backend (text as SVG
 //! `<text>`), and the PNG is that SVG rasterised by `resvg` with DejaVu Sans embedded in the
 //! binary (crate `dejavu`), so the PNG has the same layout and text as the SVG and needs no
-//! font installed on the machine. The sizing report's plots ([`super::plots`]) go through the
-//! same renderer, with a few crate-internal options (axis-spanning reference lines, legend
-//! corner, zero kept on the value axis).
+//! font installed on the machine. One description for every figure of the tool: the sizing
+//! report's plots ([`super::plots`]) use its axis-spanning reference lines ([`Line::hline`],
+//! [`Line::vline`]), a legend corner ([`Legend`]) and the zero kept on the value axis, the
+//! workbench's, the comparison's and the studies' the same types.
 //!
 //! Rules for the data: points with a non-finite coordinate are skipped (and, on a `log_x`
 //! panel, points with x ≤ 0); a curve keeps at most [`MAX_POINTS`] points ([`decimate`], which
@@ -24,76 +25,6 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
-
-/// One line of a panel: a data curve (solid) or a limit / reference line (dashed).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Line {
-    /// Legend text; empty for no legend entry.
-    pub label: String,
-    /// (x, y) in the order they are joined.
-    pub points: Vec<(f64, f64)>,
-    /// RGB colour, e.g. one of [`PALETTE`].
-    pub color: (u8, u8, u8),
-    /// Drawn dashed and thin (limits, requirements, ratings).
-    pub dashed: bool,
-    /// Drawn as a dot at each point, not joined (discrete designs).
-    pub markers: bool,
-}
-
-impl Line {
-    /// A solid data curve.
-    pub fn curve(label: &str, points: Vec<(f64, f64)>, color: (u8, u8, u8)) -> Line {
-        Line {
-            label: label.into(),
-            points,
-            color,
-            dashed: false,
-            markers: false,
-        }
-    }
-
-    /// Dots at the points, not joined (e.g. discrete designs).
-    pub fn dots(label: &str, points: Vec<(f64, f64)>, color: (u8, u8, u8)) -> Line {
-        Line {
-            label: label.into(),
-            points,
-            color,
-            dashed: false,
-            markers: true,
-        }
-    }
-
-    /// A dashed limit line (a requirement, a rating), e.g. two points for a horizontal one.
-    pub fn limit(label: &str, points: Vec<(f64, f64)>, color: (u8, u8, u8)) -> Line {
-        Line {
-            label: label.into(),
-            points,
-            color,
-            dashed: true,
-            markers: false,
-        }
-    }
-}
-
-/// One plot: a title above, labelled axes, its lines and a legend (upper right).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Panel {
-    pub title: String,
-    pub x_label: String,
-    pub y_label: String,
-    pub lines: Vec<Line>,
-    /// Logarithmic x axis (frequency axis of a Bode plot); points with x ≤ 0 are skipped.
-    pub log_x: bool,
-}
-
-/// A figure: an optional title on top, then the panels stacked vertically, each
-/// [`WIDTH`] × [`PANEL_HEIGHT`] pixels.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Figure {
-    /// Drawn above the panels; empty for none.
-    pub title: String,
-    pub panels: Vec<Panel>,
-}
 
 /// Distinguishable colours for curves (the first eight of the "tab10" palette, without its
 /// grey and olive).
@@ -119,7 +50,7 @@ pub const TITLE_HEIGHT: u32 = 40;
 
 /// The figure as an SVG document.
 pub fn render_svg(fig: &Figure) -> Result<String, RenderError> {
-    render_spec_svg(&FigureSpec::from(fig))
+    render_figure_svg(fig)
 }
 
 /// The figure as a PNG image (RGBA, [`WIDTH`] wide): its SVG rasterised, so with the same
@@ -236,12 +167,12 @@ pub fn decimate(pts: Vec<(f64, f64)>, max: usize) -> Vec<(f64, f64)> {
     out
 }
 
-// ---- The full description the renderer draws (the public types are lowered to it). ----
+// ---- The description of a figure: lines in panels, panels in a figure. ----
 
-/// The geometry of a trace.
-#[derive(Debug, Clone)]
-pub(crate) enum Shape {
-    /// Points joined in order.
+/// The geometry of a line.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// Points joined in order (or dots, [`Line::markers`]).
     Curve(Vec<(f64, f64)>),
     /// A horizontal line at this y across the whole x axis.
     HLine(f64),
@@ -249,117 +180,118 @@ pub(crate) enum Shape {
     VLine(f64),
 }
 
-#[derive(Debug, Clone)]
-pub(crate) struct Trace {
+/// One line of a panel: a data curve (solid), or a limit or reference line (dashed): a
+/// curve through given points, or a horizontal or vertical line across the axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Line {
+    /// Legend text; empty for no legend entry.
     pub label: String,
     pub shape: Shape,
+    /// RGB colour, e.g. one of [`PALETTE`].
     pub color: (u8, u8, u8),
+    /// Drawn dashed and thin (limits, requirements, ratings).
     pub dashed: bool,
-    /// Dots at the points instead of a line.
+    /// Drawn as a dot at each point, not joined (discrete designs).
     pub markers: bool,
 }
 
-impl Trace {
-    pub fn curve(label: &str, points: Vec<(f64, f64)>, color: (u8, u8, u8)) -> Trace {
-        Trace {
+impl Line {
+    fn new(label: &str, shape: Shape, color: (u8, u8, u8), dashed: bool, markers: bool) -> Line {
+        Line {
             label: label.into(),
-            shape: Shape::Curve(points),
+            shape,
             color,
-            dashed: false,
-            markers: false,
+            dashed,
+            markers,
         }
     }
+
+    /// A solid data curve.
+    pub fn curve(label: &str, points: Vec<(f64, f64)>, color: (u8, u8, u8)) -> Line {
+        Line::new(label, Shape::Curve(points), color, false, false)
+    }
+
+    /// Dots at the points, not joined (e.g. discrete designs).
+    pub fn dots(label: &str, points: Vec<(f64, f64)>, color: (u8, u8, u8)) -> Line {
+        Line::new(label, Shape::Curve(points), color, false, true)
+    }
+
+    /// A dashed limit line (a requirement, a rating) through `points`.
+    pub fn limit(label: &str, points: Vec<(f64, f64)>, color: (u8, u8, u8)) -> Line {
+        Line::new(label, Shape::Curve(points), color, true, false)
+    }
+
     /// A dashed horizontal reference line across the axis.
-    pub fn hline(label: &str, y: f64, color: (u8, u8, u8)) -> Trace {
-        Trace {
-            label: label.into(),
-            shape: Shape::HLine(y),
-            color,
-            dashed: true,
-            markers: false,
-        }
+    pub fn hline(label: &str, y: f64, color: (u8, u8, u8)) -> Line {
+        Line::new(label, Shape::HLine(y), color, true, false)
     }
+
     /// A dashed vertical reference line across the axis.
-    pub fn vline(label: &str, x: f64, color: (u8, u8, u8)) -> Trace {
-        Trace {
-            label: label.into(),
-            shape: Shape::VLine(x),
-            color,
-            dashed: true,
-            markers: false,
+    pub fn vline(label: &str, x: f64, color: (u8, u8, u8)) -> Line {
+        Line::new(label, Shape::VLine(x), color, true, false)
+    }
+}
+
+/// Where a panel's legend goes; in an upper corner, room is left above the data for it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Legend {
+    #[default]
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
+}
+
+impl Legend {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
+            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
         }
     }
 }
 
-#[derive(Debug, Clone)]
-pub(crate) struct PanelSpec {
+/// One plot: a title above, labelled axes, its lines and a legend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
     pub title: String,
     pub x_label: String,
     pub y_label: String,
-    pub traces: Vec<Trace>,
+    pub lines: Vec<Line>,
+    /// Logarithmic x axis (frequency axis of a Bode plot); points with x ≤ 0 are skipped.
     pub log_x: bool,
-    /// Legend corner; in an upper corner, room is left above the data for it.
-    pub legend: SeriesLabelPosition,
+    pub legend: Legend,
     /// The value axis always includes 0.
     pub zero_in_range: bool,
     /// Said in parentheses after the title when there is no data point.
     pub no_data: String,
 }
 
-impl PanelSpec {
-    /// The defaults of the public [`Panel`]: legend upper right, value axis on the data.
-    pub fn new(title: &str, x_label: &str, y_label: &str, traces: Vec<Trace>) -> PanelSpec {
-        PanelSpec {
-            title: title.into(),
-            x_label: x_label.into(),
-            y_label: y_label.into(),
-            traces,
+impl Default for Panel {
+    /// No lines, a linear x axis, the legend upper right, the value axis on the data.
+    fn default() -> Panel {
+        Panel {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            lines: Vec::new(),
             log_x: false,
-            legend: SeriesLabelPosition::UpperRight,
+            legend: Legend::UpperRight,
             zero_in_range: false,
             no_data: "no data".into(),
         }
     }
 }
 
-#[derive(Debug, Clone)]
-pub(crate) struct FigureSpec {
+/// A figure: an optional title on top, then the panels stacked vertically, each
+/// [`WIDTH`] × [`PANEL_HEIGHT`] pixels.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Figure {
+    /// Drawn above the panels; empty for none.
     pub title: String,
-    pub width: u32,
-    pub panel_height: u32,
-    pub panels: Vec<PanelSpec>,
-}
-
-impl From<&Figure> for FigureSpec {
-    fn from(fig: &Figure) -> FigureSpec {
-        let panels = fig
-            .panels
-            .iter()
-            .map(|p| {
-                let traces = p
-                    .lines
-                    .iter()
-                    .map(|l| Trace {
-                        label: l.label.clone(),
-                        shape: Shape::Curve(l.points.clone()),
-                        color: l.color,
-                        dashed: l.dashed,
-                        markers: l.markers,
-                    })
-                    .collect();
-                PanelSpec {
-                    log_x: p.log_x,
-                    ..PanelSpec::new(&p.title, &p.x_label, &p.y_label, traces)
-                }
-            })
-            .collect();
-        FigureSpec {
-            title: fig.title.clone(),
-            width: WIDTH,
-            panel_height: PANEL_HEIGHT,
-            panels,
-        }
-    }
+    pub panels: Vec<Panel>,
 }
 
 /// The drawable points of a curve: finite (and x > 0 on a log axis), at most [`MAX_POINTS`].
@@ -398,7 +330,7 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// The x axis: exactly the span of the curves and vertical lines; (0, 1), or a decade from
 /// 1 on a log axis, when empty.
-fn x_range(traces: &[Trace], log_x: bool) -> (f64, f64) {
+fn x_range(traces: &[Line], log_x: bool) -> (f64, f64) {
     let xs = traces.iter().flat_map(|t| match &t.shape {
         Shape::Curve(p) => p.iter().map(|q| q.0).collect::<Vec<_>>(),
         Shape::VLine(x) => vec![*x],
@@ -423,7 +355,7 @@ fn x_range(traces: &[Trace], log_x: bool) -> (f64, f64) {
 /// The value axis: the curves and the horizontal lines (and zero if asked), padded; with
 /// `headroom` (a fraction of the axis) left free above the data for a legend in an upper
 /// corner.
-fn y_range(traces: &[Trace], zero: bool, headroom: f64) -> (f64, f64) {
+fn y_range(traces: &[Line], zero: bool, headroom: f64) -> (f64, f64) {
     let (y0, y1) = padded(
         traces
             .iter()
@@ -443,18 +375,18 @@ fn log_tick(x: &f64) -> String {
     sig_trim(*x, 4)
 }
 
-pub(crate) fn render_spec_svg(fig: &FigureSpec) -> Result<String, RenderError> {
+fn render_figure_svg(fig: &Figure) -> Result<String, RenderError> {
     let n = fig.panels.len().max(1);
     let title_h = if fig.title.trim().is_empty() {
         0
     } else {
         TITLE_HEIGHT
     };
-    let height = fig.panel_height * n as u32 + title_h;
+    let height = PANEL_HEIGHT * n as u32 + title_h;
     let err = |e: DrawingAreaErrorKind<_>| RenderError(e.to_string());
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (fig.width, height)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let body = if title_h > 0 {
             let (top, body) = root.split_vertically(title_h);
@@ -463,7 +395,7 @@ pub(crate) fn render_spec_svg(fig: &FigureSpec) -> Result<String, RenderError> {
             top.draw_text(
                 fig.title.trim(),
                 &style,
-                (fig.width as i32 / 2, title_h as i32 / 2),
+                (WIDTH as i32 / 2, title_h as i32 / 2),
             )
             .map_err(err)?;
             body
@@ -481,16 +413,16 @@ pub(crate) fn render_spec_svg(fig: &FigureSpec) -> Result<String, RenderError> {
 
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    p: &PanelSpec,
+    p: &Panel,
 ) -> Result<(), RenderError>
 where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| RenderError(e.to_string());
-    let traces: Vec<Trace> = p
-        .traces
+    let traces: Vec<Line> = p
+        .lines
         .iter()
-        .map(|t| Trace {
+        .map(|t| Line {
             label: t.label.clone(),
             shape: match &t.shape {
                 Shape::Curve(pts) => Shape::Curve(drawable(pts, p.log_x)),
@@ -508,12 +440,7 @@ where
         .collect();
     let (x0, x1) = x_range(&traces, p.log_x);
     let entries = traces.iter().filter(|t| !t.label.is_empty()).count();
-    let upper = matches!(
-        p.legend,
-        SeriesLabelPosition::UpperLeft
-            | SeriesLabelPosition::UpperMiddle
-            | SeriesLabelPosition::UpperRight
-    );
+    let upper = matches!(p.legend, Legend::UpperLeft | Legend::UpperRight);
     // About 20 px per legend entry plus the frame, of a plot area of about 340 px.
     let headroom = if upper && entries > 0 {
         (20.0 * entries as f64 + 20.0) / (plot_area_height(area) as f64)
@@ -568,8 +495,8 @@ type XFormat<'a> = &'a dyn Fn(&f64) -> String;
 
 fn draw_chart<'a, DB, X>(
     mut chart: ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>,
-    p: &PanelSpec,
-    traces: &[Trace],
+    p: &Panel,
+    traces: &[Line],
     axes: Axes,
     x_format: Option<XFormat>,
 ) -> Result<(), RenderError>
@@ -635,7 +562,7 @@ where
     if labelled > 0 {
         chart
             .configure_series_labels()
-            .position(p.legend.clone())
+            .position(p.legend.position())
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
@@ -670,7 +597,7 @@ mod tests {
         let (a, b) = padded([0.0, 10.0, f64::NAN].into_iter());
         assert!((a + 0.5).abs() < 1e-12 && (b - 10.5).abs() < 1e-12);
         assert_eq!(x_range(&[], true), (1.0, 10.0));
-        let one = [Trace::curve("", vec![(100.0, 1.0)], PALETTE[0])];
+        let one = [Line::curve("", vec![(100.0, 1.0)], PALETTE[0])];
         let (a, b) = x_range(&one, true);
         assert!(a > 0.0 && a < 100.0 && b > 100.0, "{a}..{b}");
     }

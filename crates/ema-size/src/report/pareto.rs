@@ -102,6 +102,7 @@ pub fn figure(f: &ParetoFront) -> Figure {
             y_label: "actuator mass [kg]".into(),
             lines,
             log_x: false,
+            ..Panel::default()
         }],
     }
 }

@@ -11,15 +11,13 @@
 //! - `supply_power.svg`: power (kW) and current (A) drawn from the supply bus.
 
 use super::chart::{
-    FigureSpec, MAX_POINTS, PALETTE, PANEL_HEIGHT, PanelSpec, RenderError, Trace, WIDTH, decimate,
-    render_spec_svg,
+    Figure, Legend, Line, MAX_POINTS, PALETTE, Panel, RenderError, decimate, render_svg,
 };
 use super::format::{DEG, sig};
 use crate::analysis::Run;
 use crate::requirements::Requirements;
 use crate::sizing::outcome::{Component, ComponentKind, Design, SizingOutcome};
 use ema::model::variables::Outputs;
-use plotters::chart::SeriesLabelPosition;
 
 /// The plot files, in the order `render_plots` returns them.
 pub const PLOT_FILES: [&str; 5] = [
@@ -55,7 +53,7 @@ pub fn render_plots(outcome: &SizingOutcome) -> Result<Vec<(&'static str, String
         .iter()
         .zip(figures)
         .map(|(name, fig)| {
-            render_spec_svg(&fig)
+            render_svg(&fig)
                 .map(|svg| (*name, svg))
                 .map_err(|e| e.of(name))
         })
@@ -63,25 +61,27 @@ pub fn render_plots(outcome: &SizingOutcome) -> Result<Vec<(&'static str, String
 }
 
 const X_LABEL: &str = "time (s)";
-const UPPER_RIGHT: SeriesLabelPosition = SeriesLabelPosition::UpperRight;
+const UPPER_RIGHT: Legend = Legend::UpperRight;
 
-/// A one-figure-per-file report figure: no figure title, 900 px wide, 450 px per panel.
-fn figure(panels: Vec<PanelSpec>) -> FigureSpec {
-    FigureSpec {
+/// A one-figure-per-file report figure: no figure title.
+fn figure(panels: Vec<Panel>) -> Figure {
+    Figure {
         title: String::new(),
-        width: WIDTH,
-        panel_height: PANEL_HEIGHT,
         panels,
     }
 }
 
 /// A report panel: time axis, zero kept on the value axis, legend in `legend`.
-fn panel(title: &str, y_label: &str, traces: Vec<Trace>, legend: SeriesLabelPosition) -> PanelSpec {
-    PanelSpec {
+fn panel(title: &str, y_label: &str, lines: Vec<Line>, legend: Legend) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: X_LABEL.into(),
+        y_label: y_label.into(),
+        lines,
         legend,
         zero_in_range: true,
         no_data: "no simulation data".into(),
-        ..PanelSpec::new(title, X_LABEL, y_label, traces)
+        ..Panel::default()
     }
 }
 
@@ -109,23 +109,23 @@ fn time_span(run: &Run) -> (f64, f64) {
     }
 }
 
-fn deflection_figure(d: &Design, case: &Requirements) -> FigureSpec {
+fn deflection_figure(d: &Design, case: &Requirements) -> Figure {
     let cmd = case.step_command * DEG;
-    let mut lines = vec![Trace::curve(
+    let mut lines = vec![Line::curve(
         "deflection θ",
         series(&d.run, |o| o.theta, DEG),
         CURVE,
     )];
     if cmd.is_finite() {
-        lines.push(Trace::hline(
+        lines.push(Line::hline(
             &format!("command {} deg", sig(cmd, 3)),
             cmd,
             COMMAND,
         ));
-        lines.push(Trace::hline("±2 % settling band", cmd * 1.02, BAND));
-        lines.push(Trace::hline("", cmd * 0.98, BAND));
+        lines.push(Line::hline("±2 % settling band", cmd * 1.02, BAND));
+        lines.push(Line::hline("", cmd * 0.98, BAND));
         if case.overshoot.is_finite() && case.overshoot > 0.0 {
-            lines.push(Trace::hline(
+            lines.push(Line::hline(
                 &format!("overshoot limit {} %", sig(case.overshoot * 100.0, 2)),
                 cmd * (1.0 + case.overshoot),
                 LIMIT,
@@ -133,7 +133,7 @@ fn deflection_figure(d: &Design, case: &Requirements) -> FigureSpec {
         }
     }
     if case.settling_time.is_finite() {
-        lines.push(Trace::vline(
+        lines.push(Line::vline(
             &format!("settling-time limit {} s", sig(case.settling_time, 3)),
             case.settling_time,
             LIMIT,
@@ -142,7 +142,7 @@ fn deflection_figure(d: &Design, case: &Requirements) -> FigureSpec {
     let ts = d.verification.settling_time_s;
     let (t0, t1) = time_span(&d.run);
     if ts.is_finite() && ts >= t0 && ts <= t1 {
-        lines.push(Trace::vline(
+        lines.push(Line::vline(
             &format!("settled at {} s", sig(ts, 3)),
             ts,
             ACHIEVED,
@@ -150,9 +150,9 @@ fn deflection_figure(d: &Design, case: &Requirements) -> FigureSpec {
     }
     // The legend away from where the response settles.
     let legend = if cmd < 0.0 {
-        SeriesLabelPosition::UpperRight
+        Legend::UpperRight
     } else {
-        SeriesLabelPosition::LowerRight
+        Legend::LowerRight
     };
     figure(vec![panel(
         "Surface deflection",
@@ -162,7 +162,7 @@ fn deflection_figure(d: &Design, case: &Requirements) -> FigureSpec {
     )])
 }
 
-fn rate_figure(d: &Design, case: &Requirements) -> FigureSpec {
+fn rate_figure(d: &Design, case: &Requirements) -> Figure {
     let pts = series(&d.run, |o| o.theta_dot, DEG);
     let lowest = pts.iter().map(|p| p.1).fold(0.0, f64::min);
     let highest = pts.iter().map(|p| p.1).fold(0.0, f64::max);
@@ -173,9 +173,9 @@ fn rate_figure(d: &Design, case: &Requirements) -> FigureSpec {
         // The limit on the side the surface moves, and on the other side if it goes there.
         let positive = highest >= -lowest;
         let (first, second) = if positive { (max, -max) } else { (-max, max) };
-        lines.push(Trace::hline(&label, first, LIMIT));
+        lines.push(Line::hline(&label, first, LIMIT));
         if (positive && lowest < -0.5 * max) || (!positive && highest > 0.5 * max) {
-            lines.push(Trace::hline("", second, LIMIT));
+            lines.push(Line::hline("", second, LIMIT));
         }
     }
     figure(vec![panel(
@@ -215,7 +215,7 @@ fn rating_label(c: &Component, value: &str) -> String {
         .to_string()
 }
 
-fn motor_figure(d: &Design) -> FigureSpec {
+fn motor_figure(d: &Design) -> Figure {
     let mut torque = vec![curve_with_peak(
         "motor torque",
         series(&d.run, |o| o.motor_torque, 1.0),
@@ -226,7 +226,7 @@ fn motor_figure(d: &Design) -> FigureSpec {
         && let Some(r) = rating_in(m, "N.m")
     {
         let label = rating_label(m, &format!("{} N·m", sig(r, 3)));
-        torque.push(Trace::hline(&label, r, LIMIT));
+        torque.push(Line::hline(&label, r, LIMIT));
     }
     let current = vec![curve_with_peak(
         "winding current",
@@ -240,7 +240,7 @@ fn motor_figure(d: &Design) -> FigureSpec {
     ])
 }
 
-fn screw_figure(d: &Design) -> FigureSpec {
+fn screw_figure(d: &Design) -> Figure {
     let pts = series(&d.run, |o| o.screw_force, 1e-3);
     let lowest = pts.iter().map(|p| p.1).fold(0.0, f64::min);
     let highest = pts.iter().map(|p| p.1).fold(0.0, f64::max);
@@ -250,9 +250,9 @@ fn screw_figure(d: &Design) -> FigureSpec {
     {
         let label = rating_label(s, &format!("{} kN", sig(r, 3)));
         let positive = highest >= -lowest;
-        lines.push(Trace::hline(&label, if positive { r } else { -r }, LIMIT));
+        lines.push(Line::hline(&label, if positive { r } else { -r }, LIMIT));
         if (positive && lowest < -0.5 * r) || (!positive && highest > 0.5 * r) {
-            lines.push(Trace::hline("", if positive { -r } else { r }, LIMIT));
+            lines.push(Line::hline("", if positive { -r } else { r }, LIMIT));
         }
     }
     figure(vec![panel(
@@ -263,7 +263,7 @@ fn screw_figure(d: &Design) -> FigureSpec {
     )])
 }
 
-fn supply_figure(d: &Design) -> FigureSpec {
+fn supply_figure(d: &Design) -> Figure {
     let power = vec![curve_with_peak(
         "supply power",
         series(&d.run, |o| o.supply_power, 1e-3),
@@ -291,11 +291,11 @@ fn peak(points: &[(f64, f64)]) -> f64 {
 }
 
 /// A data curve labelled with its peak: "supply power (peak 2.83 kW)".
-fn curve_with_peak(label: &str, points: Vec<(f64, f64)>, unit: &str, color: (u8, u8, u8)) -> Trace {
+fn curve_with_peak(label: &str, points: Vec<(f64, f64)>, unit: &str, color: (u8, u8, u8)) -> Line {
     let text = if points.is_empty() {
         label.to_string()
     } else {
         format!("{label} (peak {} {unit})", sig(peak(&points), 3))
     };
-    Trace::curve(&text, points, color)
+    Line::curve(&text, points, color)
 }

@@ -147,6 +147,7 @@ pub fn write(dir: &Path, r: &FreqResult) -> Result<Vec<PathBuf>, ReportError> {
                 y_label: "gain [dB]".into(),
                 lines: gain_lines,
                 log_x: true,
+                ..Panel::default()
             },
             Panel {
                 title: "Phase".into(),
@@ -154,6 +155,7 @@ pub fn write(dir: &Path, r: &FreqResult) -> Result<Vec<PathBuf>, ReportError> {
                 y_label: "phase [deg]".into(),
                 lines: phase_lines,
                 log_x: true,
+                ..Panel::default()
             },
         ],
     };

@@ -721,8 +721,9 @@ fn margins_figure(a: &Analysis, rows: &[SweepRow]) -> Figure {
                 .filter(|x| x.is_finite())
                 .map(|x| 100.0 * x)
                 .collect();
-            let mut lines = vec![Line::curve("samples", histogram(&v, 40), PALETTE[0])];
-            let top = lines[0].points.iter().map(|p| p.1).fold(0.0, f64::max);
+            let counts = histogram(&v, 40);
+            let top = counts.iter().map(|p| p.1).fold(0.0, f64::max);
+            let mut lines = vec![Line::curve("samples", counts, PALETTE[0])];
             lines.push(Line::limit(
                 "limit (margin 0)",
                 vec![(0.0, 0.0), (0.0, top.max(1.0))],
@@ -734,6 +735,7 @@ fn margins_figure(a: &Analysis, rows: &[SweepRow]) -> Figure {
                 y_label: "samples".into(),
                 lines,
                 log_x: false,
+                ..Panel::default()
             }
         })
         .collect();
@@ -819,6 +821,7 @@ fn sensitivity_figure(a: &Analysis, rows: &[SweepRow]) -> Figure {
                 y_label: "margin [%]".into(),
                 lines,
                 log_x: false,
+                ..Panel::default()
             }
         })
         .collect();

@@ -25,7 +25,7 @@ fn panel(title: &str, y_label: &str, lines: Vec<Line>) -> Panel {
         x_label: "time (s)".into(),
         y_label: y_label.into(),
         lines,
-        log_x: false,
+        ..Panel::default()
     }
 }
 

@@ -641,6 +641,7 @@ fn figure(result: &SweepResult, names: &[&'static str], column: &str, proto: &Ro
             y_label: proto.column(),
             lines,
             log_x: false,
+            ..Panel::default()
         });
     }
     Figure {

@@ -40,6 +40,7 @@ fn two_panel_figure() -> Figure {
                     Line::limit("limit 1.0", vec![(0.0, 1.0), (2.0, 1.0)], PALETTE[3]),
                 ],
                 log_x: false,
+                ..Panel::default()
             },
             Panel {
                 title: "Frequency response".into(),
@@ -47,6 +48,7 @@ fn two_panel_figure() -> Figure {
                 y_label: "gain (dB)".into(),
                 lines: vec![Line::curve("gain", gain, PALETTE[1])],
                 log_x: true,
+                ..Panel::default()
             },
         ],
     }
@@ -392,6 +394,7 @@ fn empty_and_non_finite_data_render_as_empty_axes() {
         y_label: "y (1)".into(),
         lines,
         log_x,
+        ..Panel::default()
     };
     let fig = Figure {
         title: String::new(),
@@ -507,6 +510,7 @@ fn long_series_are_decimated_keeping_their_peak() {
             y_label: "y (1)".into(),
             lines: vec![Line::curve("signal", pts, PALETTE[0])],
             log_x: false,
+            ..Panel::default()
         }],
     };
     let (_, texts, lines) = parse_svg(&render_svg(&fig).unwrap());
