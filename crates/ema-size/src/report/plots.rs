@@ -110,38 +110,77 @@ fn time_span(run: &Run) -> (f64, f64) {
 }
 
 fn deflection_figure(d: &Design, case: &Requirements) -> Figure {
-    let cmd = case.step_command * DEG;
+    let settled = Some(d.verification.settling_time_s);
+    figure(vec![deflection_panel(
+        &d.run,
+        case,
+        &Command::Step(case.step_command),
+        settled,
+    )])
+}
+
+fn rate_figure(d: &Design, case: &Requirements) -> Figure {
+    figure(vec![rate_panel(&d.run, case)])
+}
+
+/// The command of a run, as the deflection panel draws it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// A step to this deflection (rad): its level, the ±2 % band and the overshoot limit are
+    /// drawn across the axis.
+    Step(f64),
+    /// Any other command: its curve (time s, deflection deg).
+    Curve(Vec<(f64, f64)>),
+}
+
+/// The step-run deflection panel, one for the sizing report and the workbench: the surface
+/// deflection of `run` with its command; for a step, the ±2 % settling band, the overshoot
+/// limit and the settling-time limit of `case`; and, when known and within the run, the
+/// settling time reached (`settled`, s).
+pub fn deflection_panel(
+    run: &Run,
+    case: &Requirements,
+    command: &Command,
+    settled: Option<f64>,
+) -> Panel {
     let mut lines = vec![Line::curve(
         "deflection θ",
-        series(&d.run, |o| o.theta, DEG),
+        series(run, |o| o.theta, DEG),
         CURVE,
     )];
-    if cmd.is_finite() {
+    let step = match command {
+        Command::Step(rad) => rad * DEG,
+        Command::Curve(points) => {
+            lines.push(Line::curve("command", points.clone(), COMMAND));
+            f64::NAN
+        }
+    };
+    if step.is_finite() {
         lines.push(Line::hline(
-            &format!("command {} deg", sig(cmd, 3)),
-            cmd,
+            &format!("command {} deg", sig(step, 3)),
+            step,
             COMMAND,
         ));
-        lines.push(Line::hline("±2 % settling band", cmd * 1.02, BAND));
-        lines.push(Line::hline("", cmd * 0.98, BAND));
+        lines.push(Line::hline("±2 % settling band", step * 1.02, BAND));
+        lines.push(Line::hline("", step * 0.98, BAND));
         if case.overshoot.is_finite() && case.overshoot > 0.0 {
             lines.push(Line::hline(
                 &format!("overshoot limit {} %", sig(case.overshoot * 100.0, 2)),
-                cmd * (1.0 + case.overshoot),
+                step * (1.0 + case.overshoot),
+                LIMIT,
+            ));
+        }
+        // a step's requirement: settled by the settling time (another command has none)
+        if case.settling_time.is_finite() {
+            lines.push(Line::vline(
+                &format!("settling-time limit {} s", sig(case.settling_time, 3)),
+                case.settling_time,
                 LIMIT,
             ));
         }
     }
-    if case.settling_time.is_finite() {
-        lines.push(Line::vline(
-            &format!("settling-time limit {} s", sig(case.settling_time, 3)),
-            case.settling_time,
-            LIMIT,
-        ));
-    }
-    let ts = d.verification.settling_time_s;
-    let (t0, t1) = time_span(&d.run);
-    if ts.is_finite() && ts >= t0 && ts <= t1 {
+    let (t0, t1) = time_span(run);
+    if let Some(ts) = settled.filter(|ts| ts.is_finite() && *ts >= t0 && *ts <= t1) {
         lines.push(Line::vline(
             &format!("settled at {} s", sig(ts, 3)),
             ts,
@@ -149,21 +188,19 @@ fn deflection_figure(d: &Design, case: &Requirements) -> Figure {
         ));
     }
     // The legend away from where the response settles.
-    let legend = if cmd < 0.0 {
+    let legend = if step < 0.0 {
         Legend::UpperRight
     } else {
         Legend::LowerRight
     };
-    figure(vec![panel(
-        "Surface deflection",
-        "deflection (deg)",
-        lines,
-        legend,
-    )])
+    panel("Surface deflection", "deflection (deg)", lines, legend)
 }
 
-fn rate_figure(d: &Design, case: &Requirements) -> Figure {
-    let pts = series(&d.run, |o| o.theta_dot, DEG);
+/// The step-run rate panel, one for the sizing report and the workbench: the deflection rate
+/// of `run` with its peak, and the max-rate limit of `case` on the side the surface moves (and
+/// on the other side when it goes there too).
+pub fn rate_panel(run: &Run, case: &Requirements) -> Panel {
+    let pts = series(run, |o| o.theta_dot, DEG);
     let lowest = pts.iter().map(|p| p.1).fold(0.0, f64::min);
     let highest = pts.iter().map(|p| p.1).fold(0.0, f64::max);
     let mut lines = vec![curve_with_peak("deflection rate θ̇", pts, "deg/s", CURVE)];
@@ -178,12 +215,7 @@ fn rate_figure(d: &Design, case: &Requirements) -> Figure {
             lines.push(Line::hline("", second, LIMIT));
         }
     }
-    figure(vec![panel(
-        "Deflection rate",
-        "rate (deg/s)",
-        lines,
-        UPPER_RIGHT,
-    )])
+    panel("Deflection rate", "rate (deg/s)", lines, UPPER_RIGHT)
 }
 
 /// The first component of `kind`.

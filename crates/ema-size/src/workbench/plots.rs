@@ -1,13 +1,15 @@
 //! The figures of one workbench run, as SVG and PNG: surface deflection with the command and
-//! the requirement envelope (±2 % band around a step command, settling-time limit), deflection
-//! rate with its limit, motor torque (with its rating) and current, screw force (with its
-//! rating when the target carries one), supply power and current.
+//! the requirement envelope, and the deflection rate with its limit — the sizing report's
+//! step-run panels (`report::plots::deflection_panel`, `rate_panel`) —, motor torque (with
+//! its rating) and current, screw force (with its rating when the target carries one), supply
+//! power and current.
 
 use super::scenario::Scenario;
 use super::target::Target;
 use crate::analysis::Run;
 use crate::report::ReportError;
 use crate::report::chart::{Figure, Line, PALETTE, Panel, write_figure};
+use crate::report::plots::{Command, deflection_panel, rate_panel};
 use ema::model::variables::Outputs;
 use std::path::{Path, PathBuf};
 
@@ -49,36 +51,16 @@ pub fn write_run(
 ) -> Result<Vec<PathBuf>, ReportError> {
     let deg = 180.0 / std::f64::consts::PI;
     let req = &t.requirements;
-    let command: Vec<(f64, f64)> = run
-        .time
-        .iter()
-        .map(|&tt| (tt, deg * s.command.at(tt)))
-        .collect();
-    let mut deflection = vec![
-        Line::curve("deflection", series(run, |o| o.theta, deg), PALETTE[0]),
-        Line::limit("command", command, PALETTE[1]),
-    ];
-    if let Some(step) = s.command.step_value().filter(|v| *v != 0.0) {
-        for k in [0.98, 1.02] {
-            deflection.push(Line::limit(
-                &format!("{:+.0} % band", (k - 1.0) * 100.0),
-                level(run, deg * step * k),
-                PALETTE[7],
-            ));
-        }
-        let (lo, hi) = (deg * step.min(0.0), deg * step.max(0.0) * 1.1);
-        deflection.push(Line::limit(
-            "settling-time limit",
-            vec![(req.settling_time, lo), (req.settling_time, hi)],
-            PALETTE[3],
-        ));
-    }
-    let max_rate = deg * req.max_rate;
-    let rate = vec![
-        Line::curve("rate", series(run, |o| o.theta_dot, deg), PALETTE[0]),
-        Line::limit("max-rate limit", level(run, max_rate), PALETTE[3]),
-        Line::limit("", level(run, -max_rate), PALETTE[3]),
-    ];
+    // the deflection and rate panels are the sizing report's (one step-run figure)
+    let command = match s.command.step_value().filter(|v| *v != 0.0) {
+        Some(step) => Command::Step(step),
+        None => Command::Curve(
+            run.time
+                .iter()
+                .map(|&tt| (tt, deg * s.command.at(tt)))
+                .collect(),
+        ),
+    };
     let mut torque = vec![Line::curve(
         "motor torque",
         series(run, |o| o.motor_torque, 1.0),
@@ -101,19 +83,15 @@ pub fn write_run(
         (
             "deflection",
             Figure {
-                title: "Surface deflection".into(),
-                panels: vec![panel(
-                    "deflection and command",
-                    "deflection (deg)",
-                    deflection,
-                )],
+                title: String::new(),
+                panels: vec![deflection_panel(run, req, &command, None)],
             },
         ),
         (
             "rate",
             Figure {
-                title: "Deflection rate".into(),
-                panels: vec![panel("rate", "rate (deg/s)", rate)],
+                title: String::new(),
+                panels: vec![rate_panel(run, req)],
             },
         ),
         (

@@ -1334,3 +1334,47 @@ fn the_reports_name_the_fmu_of_a_failing_design_or_its_absence() {
         "EMA.FAILED.fmu"
     );
 }
+
+/// One step-run figure (issue 20): `ema-size simulate` draws its deflection and rate with the
+/// sizing report's panels, the requirement lines of a step for a step command, and for a sine
+/// its command as a curve with no settling limit (a sine has none).
+#[test]
+fn the_workbench_draws_the_report_s_step_run_panels() {
+    let dir = std::env::temp_dir().join(format!("ema-report-{}-workbench", std::process::id()));
+    let fmu = crate::common::exported_fmu(&dir);
+    let run = |command: &str, out: &str| {
+        let out = dir.join(out);
+        let o = crate::common::ema_size(&[
+            "simulate",
+            fmu.to_str().unwrap(),
+            "--command",
+            command,
+            "--stop-time",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", crate::common::stderr(&o));
+        let read = |f: &str| svg_texts(&std::fs::read_to_string(out.join(f)).unwrap());
+        (read("deflection.svg"), read("rate.svg"))
+    };
+    let (step, rate) = run("step:20deg", "step");
+    for label in [
+        "Surface deflection",
+        "command 20.0 deg",
+        "±2 % settling band",
+        "settling-time limit 0.850 s",
+    ] {
+        assert!(step.iter().any(|t| t == label), "{label}: {step:?}");
+    }
+    assert!(
+        rate.iter().any(|t| t == "max-rate limit ±40.0 deg/s"),
+        "{rate:?}"
+    );
+    let (sine, _) = run("sine:5deg,2Hz", "sine");
+    assert!(sine.iter().any(|t| t == "command"), "{sine:?}");
+    assert!(
+        !sine.iter().any(|t| t.starts_with("settling-time limit")),
+        "{sine:?}"
+    );
+}
