@@ -1,19 +1,22 @@
 //! `ema-size`: the sizing tool and analysis workbench around the EMA model (crate `ema`).
 //!
-//! Data flows one way, in the order of the modules:
-//! - [`units`]: the one reader of quantities (`"30 deg"`, `-55degC`) for every input.
-//! - [`catalog`], [`requirements`]: the inputs of sizing (component data and fits, the case).
+//! Below it, in crates of their own (Cargo enforces the direction): `ema-base` (re-exported
+//! as [`units`], with number formatting and the option and file errors), `ema-catalog`
+//! ([`catalog`]) and `ema-case` ([`requirements`]). In this crate no module reaches itself
+//! through the others (`tests/integration/layers.rs`); from the bottom up:
+//! - [`analysis`]: in-process simulation and step-response figures; [`frequency`]: the
+//!   small-signal frequency response, measured by sine dwells.
 //! - [`sizing`]: the sizing pipeline, its modules the method's stages in order.
-//! - [`analysis`]: in-process simulation and step-response figures.
-//! - [`frequency`]: the small-signal frequency response, measured by sine dwells.
-//! - [`fmu_package`]: stamping a design into an FMU.
-//! - [`report`]: what a sizing run writes (report.md, report.json, plots).
-//! - [`workbench`]: simulate, sweep and frequency response of an actuator.
+//! - [`fmu_package`]: an FMU assembled in memory and written once.
+//! - [`report`]: what a sizing run writes (report.md, report.json, plots) and the one chart
+//!   API.
 //! - [`exchange`]: what an FMU carries for other toolchains (documentation, icon) and the
-//!   SSP package around it.
-//! - [`compare`]: a result against a stored reference, by the tube method of csv-compare.
+//!   SSP package around it; [`compare`]: a result against a stored reference, by the tube
+//!   method of csv-compare.
+//! - [`workbench`]: simulate, sweep, frequency response and studies of an actuator.
 //! - [`run`]: the commands' pipelines (`size`) as library functions, without clap.
-//! - [`error`]: the errors of every layer and the exit code of each.
+//! - [`error`]: the one type that holds every layer's error (the binary maps it to exit
+//!   codes).
 
 /// Quantities with units: crate `ema-base`.
 pub use ema_base::units;
