@@ -24,14 +24,14 @@ pub use ema_base::units;
 pub use ema_case as requirements;
 /// The catalogues and their fits: crate `ema-catalog`.
 pub use ema_catalog as catalog;
+/// The model run in process, the frequency response and the sizing method: crate
+/// `ema-sizing`.
+pub use ema_sizing::{analysis, frequency, sizing};
 
-pub mod analysis;
 pub mod compare;
 pub mod error;
 pub mod exchange;
 pub mod fmu_package;
-pub mod frequency;
 pub mod report;
 pub mod run;
-pub mod sizing;
 pub mod workbench;

@@ -821,7 +821,7 @@ fn sizing_rules(p: &mut Page) -> io::Result<()> {
     use crate::sizing::{assess, brake, screw, stamp};
     p.el("h3", &[], "Sizing rules")?;
     p.para(&[(
-        "How ema-size derived the parameters the catalogues do not give (crates/ema-size/src/sizing):",
+        "How ema-size derived the parameters the catalogues do not give (crates/ema-sizing/src/sizing):",
         false,
     )])?;
     let (t_ref, d_ref, l_ref) = stamp::SHAFT_REFERENCE;

@@ -1,7 +1,8 @@
-//! The import graph of `ema-size` has no circle (issue 20): read from the `crate::<module>`
-//! paths of every source file (comments left out), no top-level module — a file of `src/` or
-//! a folder — reaches itself through the others. The crates below (`ema-base`,
-//! `ema-catalog`, `ema-case`) cannot name this one at all: Cargo enforces that.
+//! The import graphs of `ema-size` and `ema-sizing` have no circle (issue 20): read from the
+//! `crate::<module>` paths of every source file (comments left out), no top-level module — a
+//! file of `src/` or a folder — reaches itself through the others. The crates below
+//! (`ema-base`, `ema-catalog`, `ema-case`, `ema-sizing`) cannot name a crate above them at
+//! all: Cargo enforces that.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -63,27 +64,54 @@ fn reachable(graph: &BTreeMap<String, BTreeSet<String>>, from: &str) -> BTreeSet
     seen
 }
 
-#[test]
-fn no_module_of_ema_size_reaches_itself_through_the_others() {
-    let graph = import_graph(&Path::new(env!("CARGO_MANIFEST_DIR")).join("src"));
-    // the graph is read: the sizing uses the analysis, the workbench the sizing
-    assert!(graph["sizing"].contains("analysis"), "{graph:?}");
-    assert!(graph["workbench"].contains("sizing"), "{graph:?}");
-    let circles: Vec<(&String, &String)> = graph
+/// The edges of `graph` that lie on a circle.
+fn circles(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<(&String, &String)> {
+    graph
         .iter()
         .flat_map(|(m, deps)| deps.iter().map(move |d| (m, d)))
-        .filter(|(m, d)| reachable(&graph, d).contains(*m))
-        .collect();
+        .filter(|(m, d)| reachable(graph, d).contains(*m))
+        .collect()
+}
+
+fn src(krate: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(krate)
+        .join("src")
+}
+
+#[test]
+fn no_module_of_ema_size_reaches_itself_through_the_others() {
+    let graph = import_graph(&src("ema-size"));
+    // the graph is read: the workbench uses the reports, the size pipeline the workbench
+    assert!(graph["workbench"].contains("report"), "{graph:?}");
+    assert!(graph["run"].contains("workbench"), "{graph:?}");
+    let on_circles = circles(&graph);
     assert!(
-        circles.is_empty(),
-        "edges on a circle: {circles:?}\n{graph:#?}"
+        on_circles.is_empty(),
+        "edges on a circle: {on_circles:?}\n{graph:#?}"
     );
-    // and the sizing does not reach the layers above it
-    let sizing = reachable(&graph, "sizing");
-    for upper in ["workbench", "report", "exchange", "run", "error"] {
-        assert!(
-            !sizing.contains(upper),
-            "sizing reaches {upper}: {sizing:?}"
-        );
+    // the packaging and the reports do not reach the layers above them
+    for lower in ["fmu_package", "report"] {
+        let reached = reachable(&graph, lower);
+        for upper in ["workbench", "exchange", "run", "error"] {
+            assert!(
+                !reached.contains(upper),
+                "{lower} reaches {upper}: {reached:?}"
+            );
+        }
     }
+}
+
+#[test]
+fn no_module_of_ema_sizing_reaches_itself_through_the_others() {
+    let graph = import_graph(&src("ema-sizing"));
+    assert!(graph["sizing"].contains("analysis"), "{graph:?}");
+    assert!(graph["frequency"].contains("analysis"), "{graph:?}");
+    let on_circles = circles(&graph);
+    assert!(
+        on_circles.is_empty(),
+        "edges on a circle: {on_circles:?}\n{graph:#?}"
+    );
+    assert!(!reachable(&graph, "analysis").contains("sizing"));
 }

@@ -2,8 +2,8 @@
 //! torque ratings of pinion and gear, masses, inertias, efficiency and backlash (fits of the
 //! estimation series, or one of its rows).
 
-use crate::catalog::fit::GearFits;
-use crate::catalog::{GearPair, GearType};
+use ema_catalog::fit::GearFits;
+use ema_catalog::{GearPair, GearType};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Gear {

@@ -2,7 +2,7 @@
 //! mass, rotor inertia, peak torque, K_T = T_CS/i_CS, voltage constant K_V (= K_T in SI for
 //! the model's power-conserving gyrator), winding R and L (fits of the catalogue, or an item).
 
-use crate::catalog::fit::Fits;
+use ema_catalog::fit::Fits;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motor {
@@ -13,7 +13,7 @@ pub struct Motor {
     pub inductance: f64,
     pub inertia: f64,
     pub mass: f64,
-    pub item: Option<crate::catalog::Motor>,
+    pub item: Option<ema_catalog::Motor>,
 }
 
 impl Motor {
@@ -35,7 +35,7 @@ impl Motor {
         }
     }
 
-    pub fn from_item(m: &crate::catalog::Motor) -> Motor {
+    pub fn from_item(m: &ema_catalog::Motor) -> Motor {
         Motor {
             stall_torque: m.stall_torque,
             stall_current: m.stall_current,

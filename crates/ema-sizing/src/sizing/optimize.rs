@@ -11,9 +11,9 @@ use super::geometry::Geometry;
 use super::motor::Motor;
 use super::reference::Reference;
 use super::screw::Screw;
-use crate::catalog::fit::{Fits, GearFits};
-use crate::requirements::Requirements;
 use crate::sizing::outcome::{ConstraintReport, ContinuousOptimum};
+use ema_case::Requirements;
+use ema_catalog::fit::{Fits, GearFits};
 
 /// One inequality constraint g(x) ≤ 0 of the optimisation, over the design vector.
 type Constraint<'a> = Box<dyn Fn(&[f64]) -> f64 + 'a>;
@@ -53,10 +53,10 @@ pub struct Problem<'a> {
     pub winding: (f64, f64),
     /// Where the constraints are evaluated, each at its worst ([`Operating::points`]).
     pub operating: Vec<Operating>,
-    /// The motors for the case's bus ([`crate::catalog::winding::for_bus`]): the catalogue
+    /// The motors for the case's bus ([`ema_catalog::winding::for_bus`]): the catalogue
     /// rows insulated for it and the estimated windings; the snap and the motor bounds use
     /// these.
-    pub motors: Vec<crate::catalog::Motor>,
+    pub motors: Vec<ema_catalog::Motor>,
 }
 
 impl Problem<'_> {

@@ -17,8 +17,8 @@ use super::geometry::Geometry;
 use super::motor::Motor;
 use super::reference::Reference;
 use super::screw::Screw;
-use crate::requirements::Requirements;
 use crate::sizing::outcome::Scope;
+use ema_case::Requirements;
 
 /// Engineering assumption: the rod and rod end weigh 1 kg beyond the nut (as the baseline).
 pub const ROD_MASS: f64 = 1.0;

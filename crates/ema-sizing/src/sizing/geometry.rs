@@ -2,8 +2,8 @@
 //! through the RLC triangle (worst-case arm over the stroke), rod speed from the rate.
 
 use super::SizingError;
-use crate::requirements::Requirements;
 use ema::model::elements::rlc::Rlc;
+use ema_case::Requirements;
 
 /// Samples of the deflection range used to find the worst-case arm.
 const SAMPLES: usize = 200;
@@ -63,7 +63,7 @@ mod tests {
 
     #[test]
     fn rudder_geometry_matches_a_hand_calculation() {
-        let g = Geometry::new(&crate::requirements::rudder()).unwrap();
+        let g = Geometry::new(&ema_case::rudder()).unwrap();
         // perpendicular rod at θ = 0: arm 0.15 m; at 30° (hand calc in rlc.rs) 0.1324 m
         assert!((g.arm_max - 0.15).abs() < 1e-6, "{}", g.arm_max);
         assert!((g.arm_min - 0.13242).abs() < 2e-4, "{}", g.arm_min);

@@ -4,10 +4,10 @@
 //! draws the Bode plot).
 
 use crate::analysis::SimulationError;
-use crate::requirements::Requirements;
 use ema::model::EmaModel;
 use ema::model::variables::{Inputs, Parameters};
 use ema_base::OptionError;
+use ema_case::Requirements;
 use fmi_export::contract::{FmuModel, StepError};
 use rayon::prelude::*;
 use std::f64::consts::PI;

@@ -3,9 +3,9 @@
 //! the screw ratio l/2π gives the shaft torque and speed.
 
 use super::geometry::Geometry;
-use crate::catalog::BallScrew;
-use crate::catalog::fit::Fits;
 use ema::model::actuator::cylinder_inertia;
+use ema_catalog::BallScrew;
+use ema_catalog::fit::Fits;
 
 /// Forward efficiency of a ball screw: "90 % and above" (THK General Catalog, ball screw
 /// features); the lower bound is taken. Back-drive efficiency 2 − 1/η as in the model.

@@ -12,10 +12,10 @@ use super::SizingError;
 use super::brake::KINETIC_RATIO;
 use super::screw::Screw;
 use super::snap::Candidate;
-use crate::requirements::Requirements;
 use ema::model::EmaModel;
 use ema::model::tuning::{self, Targets};
 use ema::model::variables::Parameters;
+use ema_case::Requirements;
 use std::f64::consts::PI;
 
 /// ISO 6336-1 mean mesh stiffness c_γ = 20 N/(mm·µm), per metre of face width (N/m²).
@@ -132,7 +132,7 @@ pub fn design_parameters(req: &Requirements, c: &Candidate) -> Result<Parameters
     p.surface_inertia = req.surface_inertia;
     p.attachment_stiffness = req.attachment_stiffness;
     p.attachment_damping = req.attachment_damping;
-    p.ctrl_surface_feedback = req.feedback == crate::requirements::Feedback::Surface;
+    p.ctrl_surface_feedback = req.feedback == ema_case::Feedback::Surface;
     // motor
     p.motor_stall_torque = motor.stall_torque;
     p.motor_stall_current = motor.stall_current;
@@ -140,7 +140,7 @@ pub fn design_parameters(req: &Requirements, c: &Candidate) -> Result<Parameters
     p.motor_resistance = motor.resistance;
     p.motor_inductance = motor.inductance;
     p.motor_inertia = motor.inertia;
-    if gear.gear_type == crate::catalog::GearType::Worm {
+    if gear.gear_type == ema_catalog::GearType::Worm {
         // The model's gear stage takes the driver's pitch radius as m·N_p/2, which for a worm
         // is its lead radius l/2π: the right transformer modulus (the wheel's pitch-line speed
         // is the thread's axial speed), but the model's disc inertia of that radius is not the
@@ -357,7 +357,7 @@ pub fn sources(design: &super::outcome::Design, case: &Requirements) -> Vec<(Str
         "motor_inductance",
         from(&format!("{motor}: winding inductance"), &motor_src),
     );
-    let worm = if design.gear_type == crate::catalog::GearType::Worm {
+    let worm = if design.gear_type == ema_catalog::GearType::Worm {
         ", plus the worm's catalogue inertia beyond the model's disc (sizing::stamp)"
     } else {
         ""

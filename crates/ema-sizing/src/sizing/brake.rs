@@ -5,7 +5,7 @@
 use super::gear::Gear;
 use super::geometry::Geometry;
 use super::screw::Screw;
-use crate::catalog::fit::Fits;
+use ema_catalog::fit::Fits;
 
 /// Engineering assumption: holding torque ≥ 1.25 × the back-driving torque (the baseline's
 /// B&R brake holds 1.34 ×).
@@ -18,7 +18,7 @@ pub struct Brake {
     pub holding_torque: f64,
     pub mass: f64,
     pub inertia: f64,
-    pub item: Option<crate::catalog::Brake>,
+    pub item: Option<ema_catalog::Brake>,
 }
 
 /// Torque the load applies to the motor shaft when it back-drives the actuator (N·m): rod force
@@ -48,7 +48,7 @@ impl Brake {
         }
     }
 
-    pub fn from_item(b: &crate::catalog::Brake, f: &Fits) -> Brake {
+    pub fn from_item(b: &ema_catalog::Brake, f: &Fits) -> Brake {
         Brake {
             holding_torque: b.holding_torque,
             mass: b.mass,

@@ -15,8 +15,8 @@
 //! numbers named.
 
 use super::{Cause, SizingError};
-use crate::requirements::Requirements;
 use ema::model::tuning;
+use ema_case::Requirements;
 
 /// Fraction of the maximum rate the slew is designed for.
 pub const RATE_FRACTION: f64 = 0.95;
@@ -113,7 +113,7 @@ mod tests {
 
     #[test]
     fn rudder_reference_motion() {
-        let req = crate::requirements::rudder();
+        let req = ema_case::rudder();
         let r = Reference::new(&req).unwrap();
         assert!((r.rate - 0.95 * 40f64.to_radians()).abs() < 1e-12);
         // slew 30°/38°/s = 0.7895 s; slack 0.0605 s; half of it
@@ -130,7 +130,7 @@ mod tests {
 
     #[test]
     fn a_settling_time_below_the_floor_is_kinematics_with_both_numbers() {
-        let mut req = crate::requirements::rudder();
+        let mut req = ema_case::rudder();
         let floor = settling_floor(&req);
         for settling in [0.6, 0.78, floor - 0.002] {
             req.settling_time = settling;

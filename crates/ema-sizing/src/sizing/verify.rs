@@ -4,14 +4,14 @@
 //!
 //! Under [`Scope::Envelope`] (the default) it simulates, in parallel (rayon):
 //! - the case's large step (0 → `step` with the hinge-moment step) in every condition of
-//!   [`crate::requirements::Envelope::corners`]: the design point, the temperature and
+//!   [`ema_case::Envelope::corners`]: the design point, the temperature and
 //!   voltage extremes, every load fraction opposing and aiding;
 //! - every small step of `[small_signal]` (each amplitude from each start, at the design
 //!   point with no load): overshoot against its limit, and the sustained oscillation left at
 //!   the end of the run (half the peak-to-peak of θ over the last [`LIMIT_CYCLE_WINDOW`])
 //!   against the limit-cycle amplitude. A step from a start other than 0 holds the start for
 //!   [`HOLD`] first (the model starts at rest at 0), and is judged from there;
-//! - the closed-loop frequency response (`crate::workbench::freq`, sine dwell at
+//! - the closed-loop frequency response (`crate::frequency`, sine dwell at
 //!   `frequency_amplitude` over [`FREQUENCIES`], design point, no load): its resonance peak
 //!   (the largest gain, in dB re the command: the static gain of a position servo is 1, 0 dB)
 //!   against the limit; the −3 dB bandwidth and the phase lag at 1 Hz are reported.
@@ -24,12 +24,12 @@ use super::snap::Candidate;
 use crate::analysis::SimulationError;
 use crate::analysis::{Run, StepFigures, simulate, step_figures};
 use crate::frequency::{self, FreqSpec};
-use crate::requirements::{Condition, Requirements};
 use crate::sizing::outcome::{
     Check, ConditionResult, FrequencyPoint, FrequencyResult, Relation, Scope, SmallSignalResult,
     SmallStep, Verification,
 };
 use ema::model::variables::{Inputs, Outputs, Parameters};
+use ema_case::{Condition, Requirements};
 use rayon::prelude::*;
 
 /// Communication step of the verification run (s).

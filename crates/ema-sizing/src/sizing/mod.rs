@@ -14,7 +14,7 @@
 //! large steps miss only the maximum rate is stamped again for the slew the measured ring
 //! leaves, `slew_corrected`, or exits kinematics when that slew settles too late). When no
 //! catalogued winding reaches the motor speed the bus allows, the stages run again on windings
-//! estimated for the bus ([`crate::catalog::winding::Rewinding`]). Data flow one way:
+//! estimated for the bus ([`ema_catalog::winding::Rewinding`]). Data flow one way:
 //! requirements + catalogues in, [`outcome::SizingOutcome`] out.
 
 pub mod assess;
@@ -34,10 +34,10 @@ pub mod stamp;
 pub mod verify;
 
 use crate::analysis::SimulationError;
-use crate::catalog::fit::Fits;
-use crate::catalog::winding::Rewinding;
-use crate::catalog::{Catalogs, GearType};
-use crate::requirements::Requirements;
+use ema_case::Requirements;
+use ema_catalog::fit::Fits;
+use ema_catalog::winding::Rewinding;
+use ema_catalog::{Catalogs, GearType};
 use optimize::{Bounds, Problem};
 use outcome::{Component, ComponentKind, Design, NotSized, Scope, SizingOutcome, SnapPenalty};
 
@@ -119,7 +119,7 @@ fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// The box of the design vector: the span of the catalogue data behind each fit.
 fn bounds(
     c: &Catalogs,
-    motors: &[crate::catalog::Motor],
+    motors: &[ema_catalog::Motor],
     gear_type: GearType,
 ) -> Result<(Bounds, f64, (f64, f64)), SizingError> {
     let screws = c.screws.iter().filter(|s| s.preloaded);
@@ -186,7 +186,7 @@ pub fn problem_in<'a>(
 }
 
 /// [`problem_in`] with the motors of the bus estimated by `rewinding`
-/// ([`crate::catalog::winding::for_bus_with`]).
+/// ([`ema_catalog::winding::for_bus_with`]).
 pub fn problem_rewound<'a>(
     req: &'a Requirements,
     c: &Catalogs,
@@ -202,7 +202,7 @@ pub fn problem_rewound<'a>(
     })?;
     // what the installation allows, then what the kinematics allow: before any actuator
     installation::check(req)?;
-    let motors = crate::catalog::winding::for_bus_with(&c.motors, req.supply_voltage, rewinding);
+    let motors = ema_catalog::winding::for_bus_with(&c.motors, req.supply_voltage, rewinding);
     if motors.is_empty() && !c.motors.is_empty() {
         return Err(SizingError::Infeasible {
             cause: Cause::Bus,

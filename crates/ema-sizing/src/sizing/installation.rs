@@ -17,8 +17,8 @@
 
 use super::reference::{RATE_FRACTION, ring};
 use super::{Cause, SizingError};
-use crate::requirements::{Feedback, Requirements};
 use ema::model::tuning::RING_ALLOWANCE;
+use ema_case::{Feedback, Requirements};
 
 /// ema-brief §7: a well-posed installation deflects statically by less than this fraction of
 /// the steady-state-error allowance ...

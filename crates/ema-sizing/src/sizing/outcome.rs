@@ -2,19 +2,19 @@
 //! and for each the continuous optimum, the snap to catalogue items and the verification; and
 //! every gear type that could not be sized, with why ([`SizingOutcome::verdicts`]: each gear
 //! type asked for with its verdict).
-//! The report writer (`crate::report`) reads only these types.
+//! The report writer (`ema_size::report`) reads only these types.
 
 use super::SizingError;
 use crate::analysis::Run;
-use crate::catalog::GearType;
-use crate::requirements::Requirements;
 use ema::model::variables::Parameters;
+use ema_case::Requirements;
+use ema_catalog::GearType;
 use serde::{Deserialize, Deserializer, Serialize};
 use std::fmt;
 
 /// A number of report.json that may be non-finite: serde_json writes NaN and ±∞ as `null`,
 /// and this reads `null` back as NaN (not a finite number) instead of failing.
-pub(crate) fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 

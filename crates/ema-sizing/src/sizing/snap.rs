@@ -19,8 +19,8 @@ use super::optimize::Problem;
 use super::outcome::Scope;
 use super::screw::Screw;
 use super::{Cause, SizingError};
-use crate::catalog::{Catalogs, GearType};
 use ema_base::format::sig_trim;
+use ema_catalog::{Catalogs, GearType};
 
 /// How many of the best combinations are kept.
 pub const KEPT: usize = 8;
@@ -92,7 +92,7 @@ impl Items {
         p: &Problem,
         c: &Catalogs,
         gear_type: GearType,
-        motors: &[crate::catalog::Motor],
+        motors: &[ema_catalog::Motor],
         screw_kept: &dyn Fn(&Screw) -> bool,
     ) -> Items {
         let peak_force = STEP_LOAD_AMPLIFICATION * p.geometry.rod_force;
@@ -152,7 +152,7 @@ fn search(
     c: &Catalogs,
     gear_type: GearType,
     keep: usize,
-    motors: &[crate::catalog::Motor],
+    motors: &[ema_catalog::Motor],
     ignore: Option<&str>,
     screw_kept: &dyn Fn(&Screw) -> bool,
 ) -> Search {
@@ -303,7 +303,7 @@ pub fn infeasible(p: &Problem, c: &Catalogs, gear_type: GearType, scope: Scope) 
             .iter()
             .find(|k| k.name == BUS_CONSTRAINT)
             .expect("the electrical constraint");
-        let detail = if !crate::catalog::winding::insulated_for(m, req.supply_voltage) {
+        let detail = if !ema_catalog::winding::insulated_for(m, req.supply_voltage) {
             format!(
                 "no motor of the catalogue is insulated for and runs on {bus} ({gear_type}); the \
                  lightest combination that meets every other constraint needs {} {} ({rated}, \

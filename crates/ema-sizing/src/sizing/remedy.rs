@@ -19,7 +19,7 @@
 //!   the message names (kind and bound).
 
 use super::{Cause, SizingError};
-use crate::requirements::Requirements;
+use ema_case::Requirements;
 
 /// Margin above the settling floor of a kinematics remedy (fraction).
 pub const SETTLING_MARGIN: f64 = 0.02;
@@ -155,7 +155,7 @@ mod tests {
             stated_floors(detail).collect::<Vec<_>>(),
             vec![0.928, 0.917]
         );
-        let mut req = crate::requirements::rudder();
+        let mut req = ema_case::rudder();
         req.settling_time = 0.817;
         let e = SizingError::Infeasible {
             cause: Cause::Kinematics,
@@ -167,7 +167,7 @@ mod tests {
 
     #[test]
     fn a_kinematics_remedy_lifts_the_settling_time_above_the_floor() {
-        let mut req = crate::requirements::rudder();
+        let mut req = ema_case::rudder();
         req.settling_time = 0.6;
         let floor = super::super::reference::settling_floor(&req);
         let e = super::super::reference::Reference::new(&req).unwrap_err();
@@ -186,7 +186,7 @@ mod tests {
 
     #[test]
     fn an_installation_remedy_names_a_stiffness_that_passes_the_check() {
-        let mut req = crate::requirements::rudder();
+        let mut req = ema_case::rudder();
         req.attachment_stiffness = 5e6;
         let e = super::super::installation::check(&req).unwrap_err();
         let r = remedy(&req, &e);
@@ -197,7 +197,7 @@ mod tests {
 
     #[test]
     fn a_ring_bound_average_rate_and_the_bus_are_relaxed_by_what_they_state() {
-        let req = crate::requirements::rudder();
+        let req = ema_case::rudder();
         let kinematics = |detail: &str| SizingError::Infeasible {
             cause: Cause::Kinematics,
             constraint: "max_rate with the ring after the hinge-moment step".into(),

@@ -19,10 +19,10 @@
 use super::outcome::{Component, ComponentKind, Verification};
 use super::snap::{self, Candidate};
 use super::{SizingError, VERIFY_ATTEMPTS, components, problem, stamp, verify};
-use crate::catalog::fit::Fits;
-use crate::catalog::{Catalogs, GearType};
-use crate::requirements::Requirements;
 use ema::model::variables::Parameters;
+use ema_case::Requirements;
+use ema_catalog::fit::Fits;
+use ema_catalog::{Catalogs, GearType};
 
 /// One verified design of the front.
 #[derive(Debug, Clone)]
