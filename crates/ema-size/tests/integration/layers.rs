@@ -80,38 +80,44 @@ fn src(krate: &str) -> std::path::PathBuf {
         .join("src")
 }
 
-#[test]
-fn no_module_of_ema_size_reaches_itself_through_the_others() {
-    let graph = import_graph(&src("ema-size"));
-    // the graph is read: the workbench uses the reports, the size pipeline the workbench
-    assert!(graph["workbench"].contains("report"), "{graph:?}");
-    assert!(graph["run"].contains("workbench"), "{graph:?}");
+/// `krate`'s graph, which must have no circle and hold `edges` (so it was read).
+fn circle_free(krate: &str, edges: &[(&str, &str)]) -> BTreeMap<String, BTreeSet<String>> {
+    let graph = import_graph(&src(krate));
+    for (from, to) in edges {
+        assert!(
+            graph[*from].contains(*to),
+            "{krate}: {from} -> {to}: {graph:?}"
+        );
+    }
     let on_circles = circles(&graph);
     assert!(
         on_circles.is_empty(),
-        "edges on a circle: {on_circles:?}\n{graph:#?}"
+        "{krate}: edges on a circle: {on_circles:?}\n{graph:#?}"
     );
-    // the packaging and the reports do not reach the layers above them
-    for lower in ["fmu_package", "report"] {
-        let reached = reachable(&graph, lower);
-        for upper in ["workbench", "exchange", "run", "error"] {
-            assert!(
-                !reached.contains(upper),
-                "{lower} reaches {upper}: {reached:?}"
-            );
-        }
-    }
+    graph
 }
 
 #[test]
-fn no_module_of_ema_sizing_reaches_itself_through_the_others() {
-    let graph = import_graph(&src("ema-sizing"));
-    assert!(graph["sizing"].contains("analysis"), "{graph:?}");
-    assert!(graph["frequency"].contains("analysis"), "{graph:?}");
-    let on_circles = circles(&graph);
-    assert!(
-        on_circles.is_empty(),
-        "edges on a circle: {on_circles:?}\n{graph:#?}"
+fn no_module_of_the_sizing_crates_reaches_itself_through_the_others() {
+    let sizing = circle_free(
+        "ema-sizing",
+        &[("sizing", "analysis"), ("frequency", "analysis")],
     );
-    assert!(!reachable(&graph, "analysis").contains("sizing"));
+    assert!(!reachable(&sizing, "analysis").contains("sizing"));
+    let report = circle_free(
+        "ema-report",
+        &[
+            ("exchange", "fmu_package"),
+            ("exchange", "report"),
+            ("compare", "report"),
+        ],
+    );
+    for lower in ["fmu_package", "report"] {
+        let reached = reachable(&report, lower);
+        assert!(
+            !reached.contains("exchange"),
+            "{lower} reaches exchange: {reached:?}"
+        );
+    }
+    circle_free("ema-size", &[("run", "workbench"), ("error", "workbench")]);
 }

@@ -2,7 +2,7 @@
 //! (the start values of `modelDescription/EMA.xml`, whose comments name them: Parvex
 //! NX620EAJ, B&R 8JSA size 5, a spur pair m2 z20/60 of the gear estimation series, THK
 //! DIK3210-6), found in the embedded catalogues by the values the parameters carry, with
-//! masses, ratings and margins computed as for a sized design ([`crate::sizing::components`])
+//! masses, ratings and margins computed as for a sized design ([`ema_sizing::sizing::components`])
 //! from a verification run of the baseline on the rudder case.
 //!
 //! The items are identified by data, not by name, so the documentation cannot name an item
@@ -10,10 +10,10 @@
 //! one catalogue row, [`actuator`] says which component and which values.
 
 use super::{Actuator, CaseFile, ExchangeError, Origin};
-use crate::catalog::{Catalogs, GearType, fit};
-use crate::sizing::snap::Candidate;
-use crate::sizing::{self, assess, brake, gear, motor, screw, verify};
 use ema::model::variables::Parameters;
+use ema_catalog::{Catalogs, GearType, fit};
+use ema_sizing::sizing::snap::Candidate;
+use ema_sizing::sizing::{self, assess, brake, gear, motor, screw, verify};
 
 /// The baseline's gear type: a spur pair (`modelName` and the `gear_efficiency` comment of
 /// `modelDescription/EMA.xml`; the parameters alone do not tell spur from helical).
@@ -58,7 +58,7 @@ fn unique<'a, T>(
 pub fn actuator() -> Result<Actuator, ExchangeError> {
     let p = Parameters::default();
     let case = CaseFile::rudder();
-    let req = crate::requirements::rudder();
+    let req = ema_case::rudder();
     let cat = Catalogs::embedded().map_err(|e| e.to_string())?;
     let fits = fit::fit(&cat)?;
     let problem = sizing::problem(&req, &cat, &fits, GEAR_TYPE).map_err(|e| e.to_string())?;

@@ -14,10 +14,10 @@ use super::chart::{
     Figure, Legend, Line, MAX_POINTS, PALETTE, Panel, RenderError, decimate, render_svg,
 };
 use super::format::{DEG, sig};
-use crate::analysis::Run;
-use crate::requirements::Requirements;
-use crate::sizing::outcome::{Component, ComponentKind, Design, SizingOutcome};
 use ema::model::variables::Outputs;
+use ema_case::Requirements;
+use ema_sizing::analysis::Run;
+use ema_sizing::sizing::outcome::{Component, ComponentKind, Design, SizingOutcome};
 
 /// The plot files, in the order `render_plots` returns them.
 pub const PLOT_FILES: [&str; 5] = [

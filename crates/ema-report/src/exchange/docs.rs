@@ -818,7 +818,7 @@ fn sources(p: &mut Page, a: &Actuator) -> io::Result<()> {
 
 /// The stated rules and assumptions with which the sizing derives parameters from the items.
 fn sizing_rules(p: &mut Page) -> io::Result<()> {
-    use crate::sizing::{assess, brake, screw, stamp};
+    use ema_sizing::sizing::{assess, brake, screw, stamp};
     p.el("h3", &[], "Sizing rules")?;
     p.para(&[(
         "How ema-size derived the parameters the catalogues do not give (crates/ema-sizing/src/sizing):",
@@ -960,7 +960,7 @@ mod tests {
 
     #[test]
     fn the_rudder_case_has_its_assumptions_marked() {
-        let e = case_entries(crate::requirements::RUDDER_TOML);
+        let e = case_entries(ema_case::RUDDER_TOML);
         let free_play = e.iter().find(|x| x.key == "limits.free_play").unwrap();
         assert!(free_play.comment.starts_with("Engineering assumption"));
         assert!(

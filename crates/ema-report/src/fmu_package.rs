@@ -9,11 +9,11 @@
 //! Before an FMU is written, the design is refused when the model would refuse it at
 //! `fmi2Instantiate`/`fmi2ExitInitializationMode` ([`EmaModel::check_design`]).
 
-use crate::requirements::{self, InputError, Requirements};
 use ema::model::EmaModel;
 use ema::model::ema::{DESIGN_FILE, value_text};
 use ema::model::variables::{self, GUID, MODEL_DESCRIPTION_TEMPLATE, Parameters};
 use ema_base::IoError;
+use ema_case::{self as requirements, InputError, Requirements};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 pub const BINARY_NAME: &str = "EMA.so";
 
 /// File in the FMU's `resources/` holding the case the design was sized for, as a case file
-/// ([`crate::requirements::to_toml`]).
+/// ([`ema_case::to_toml`]).
 pub const CASE_FILE: &str = "case.toml";
 
 /// File in the FMU's `resources/` holding the ratings of the design's components
@@ -44,9 +44,9 @@ pub struct ComponentRating {
 /// not sized) — one list for an FMU's `resources/ratings.toml` and a report.json target.
 pub fn component_ratings(
     p: &Parameters,
-    components: &[crate::sizing::outcome::Component],
+    components: &[ema_sizing::sizing::outcome::Component],
 ) -> Vec<ComponentRating> {
-    use crate::sizing::outcome::ComponentKind;
+    use ema_sizing::sizing::outcome::ComponentKind;
     let mut ratings = vec![ComponentRating {
         name: "motor peak torque".into(),
         output: "motor_torque".into(),
@@ -197,7 +197,7 @@ pub fn model_description_as(
 
 /// What a sized FMU's model description says of its design: a header naming the case and the
 /// chosen components, and for each parameter the sizing sets, where its value comes from
-/// ([`crate::sizing::stamp::sources`]). Parameters the sizing does not set keep the baseline's
+/// ([`ema_sizing::sizing::stamp::sources`]). Parameters the sizing does not set keep the baseline's
 /// value, and their comment says so before the template's source of that value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Provenance {
@@ -212,7 +212,7 @@ pub const BASELINE_KEPT: &str = "Baseline value kept (the sizing does not set it
 
 impl Provenance {
     /// The provenance of `design`, sized for `case`.
-    pub fn of(design: &crate::sizing::outcome::Design, case: &Requirements) -> Self {
+    pub fn of(design: &ema_sizing::sizing::outcome::Design, case: &Requirements) -> Self {
         let parts: Vec<String> = design
             .components
             .iter()
@@ -232,7 +232,7 @@ impl Provenance {
         );
         Provenance {
             header,
-            sources: crate::sizing::stamp::sources(design, case)
+            sources: ema_sizing::sizing::stamp::sources(design, case)
                 .into_iter()
                 .collect(),
             ratings: component_ratings(&design.params, &design.components),
@@ -621,8 +621,7 @@ pub mod packaged {
             .ok_or("no binaries/linux64/EMA.so or binaries/x86_64-linux/EMA.so")?;
         let resources = url::Url::from_directory_path(dir.join("resources"))
             .map_err(|()| format!("{}: not an absolute path", dir.display()))?;
-        let req =
-            crate::requirements::parse(case, "resources/case.toml").map_err(|e| e.to_string())?;
+        let req = ema_case::parse(case, "resources/case.toml").map_err(|e| e.to_string())?;
         let inputs = [
             ("theta_ref", req.step_command),
             ("hinge_moment", req.hinge_moment),

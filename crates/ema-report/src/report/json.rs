@@ -3,16 +3,16 @@
 //! which), non-finite numbers as `null` (read back as NaN), a `schema_version`.
 
 use super::{X_NAMES, design_vector};
-use crate::analysis::SimulationError;
-use crate::catalog::GearType;
-use crate::requirements::tolerances::{Distribution, Tolerance, Toleranced};
-use crate::requirements::{Direction, Envelope, Feedback, Requirements, SmallSignal};
-use crate::sizing::outcome::{
+use ema::model::variables::{Parameters, VARIABLES};
+use ema_case::tolerances::{Distribution, Tolerance, Toleranced};
+use ema_case::{Direction, Envelope, Feedback, Requirements, SmallSignal};
+use ema_catalog::GearType;
+use ema_sizing::analysis::SimulationError;
+use ema_sizing::sizing::outcome::{
     Check, Component, ComponentKind, ConstraintReport, Design, SizingOutcome, SnapPenalty, Verdict,
     VerdictKind, Verification, nan_if_null,
 };
-use crate::sizing::{Cause, SizingError};
-use ema::model::variables::{Parameters, VARIABLES};
+use ema_sizing::sizing::{Cause, SizingError};
 use fmi_export::contract::Causality;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -28,7 +28,7 @@ use std::collections::BTreeMap;
 pub const SCHEMA_VERSION: u32 = 3;
 
 /// report.json: one typed document, written by [`Report::new`] and read back by the
-/// workbench ([`crate::workbench::target`]). Keys: `schema_version`, `tool`, `gear_type`,
+/// workbench (`ema_size::workbench::target`). Keys: `schema_version`, `tool`, `gear_type`,
 /// `total_mass_kg`, `pass`, `fmu`, `chosen_index`, `components`, `design`, `design_units`,
 /// `verification`, `continuous`, `snap_penalty`, `alternatives`, `verdicts`, `case`,
 /// `parameters`, `parameter_units`. See the module documentation of [`crate::report`].
@@ -147,7 +147,7 @@ pub struct GearVerdict {
 }
 
 impl GearVerdict {
-    fn new(v: &crate::sizing::outcome::GearVerdict) -> GearVerdict {
+    fn new(v: &ema_sizing::sizing::outcome::GearVerdict) -> GearVerdict {
         let mut g = GearVerdict {
             gear_type: v.gear_type,
             verdict: v.verdict.kind(),
@@ -694,7 +694,7 @@ mod tests {
 
     #[test]
     fn the_case_reads_back_exactly_with_the_keys_and_units_of_report_md() {
-        let r = crate::requirements::rudder();
+        let r = ema_case::rudder();
         let case = ReportCase::new(&r);
         assert_eq!(case.requirements().unwrap(), r);
         let j = serde_json::to_value(&case).unwrap();
@@ -719,7 +719,7 @@ mod tests {
 
     #[test]
     fn a_case_in_other_units_or_with_an_unknown_gear_is_refused() {
-        let r = crate::requirements::rudder();
+        let r = ema_case::rudder();
         let mut case = ReportCase::new(&r);
         case.hinge_moment.unit = "kN.m".into();
         let e = case.requirements().unwrap_err().to_string();

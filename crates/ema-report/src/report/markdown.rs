@@ -6,9 +6,11 @@ use super::format::{
     signed_pct,
 };
 use super::{PLOT_FILES, ReqValue, X_NAMES, design_vector, requirement_rows, snapped_x};
-use crate::requirements::Feedback;
-use crate::sizing::outcome::{Component, Design, GearVerdict, SizingOutcome, Verdict, VerdictKind};
 use ema::model::variables::{VARIABLES, by_name};
+use ema_case::Feedback;
+use ema_sizing::sizing::outcome::{
+    Component, Design, GearVerdict, SizingOutcome, Verdict, VerdictKind,
+};
 use fmi_export::contract::{Causality, VarType};
 use std::fmt::Write as _;
 
@@ -455,7 +457,7 @@ fn verification(md: &mut String, d: &Design) {
 }
 
 /// "| c | d |" of one condition's check, or "—" when it has none of that name.
-fn check_cell(checks: &[crate::sizing::outcome::Check], name: &str) -> String {
+fn check_cell(checks: &[ema_sizing::sizing::outcome::Check], name: &str) -> String {
     checks
         .iter()
         .find(|c| c.name == name)
@@ -492,7 +494,7 @@ fn envelope(md: &mut String, d: &Design) {
     let rating = d
         .components
         .iter()
-        .find(|c| c.kind == crate::sizing::outcome::ComponentKind::Motor)
+        .find(|c| c.kind == ema_sizing::sizing::outcome::ComponentKind::Motor)
         .map(|c| format!(" ({} N·m)", sig(c.rating, 3)))
         .unwrap_or_default();
     for c in &v.envelope {
@@ -527,7 +529,7 @@ fn small_signal(md: &mut String, d: &Design) {
         "Small steps at {} (a start other than 0 held first); the limit cycle is half the \
          peak-to-peak of the deflection over the last {} s of the run: **{}**.\n",
         s.condition,
-        sig(crate::sizing::verify::LIMIT_CYCLE_WINDOW, 3),
+        sig(ema_sizing::sizing::verify::LIMIT_CYCLE_WINDOW, 3),
         pass_fail(s.pass)
     );
     let _ = writeln!(

@@ -31,19 +31,19 @@ macro_rules! exchange_error_from {
 
 exchange_error_from!(
     crate::report::chart::RenderError,
-    crate::catalog::fit::FitError,
-    crate::catalog::CatalogError,
-    crate::sizing::SizingError,
-    crate::analysis::SimulationError,
+    ema_catalog::fit::FitError,
+    ema_catalog::CatalogError,
+    ema_sizing::sizing::SizingError,
+    ema_sizing::analysis::SimulationError,
     ema_base::IoError,
     crate::fmu_package::PackageError
 );
 
-use crate::catalog::GearType;
 use crate::fmu_package::{FmiVersion, FmuArchive};
-use crate::requirements::Requirements;
-use crate::sizing::outcome::{Component, SizingOutcome, Verification};
 use ema::model::variables::Parameters;
+use ema_case::Requirements;
+use ema_catalog::GearType;
+use ema_sizing::sizing::outcome::{Component, SizingOutcome, Verification};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -90,9 +90,9 @@ impl CaseFile {
     /// The embedded rudder case (`cases/rudder.toml`).
     pub fn rudder() -> CaseFile {
         CaseFile::new(
-            &crate::requirements::rudder(),
+            &ema_case::rudder(),
             "cases/rudder.toml (embedded in ema-size)",
-            crate::requirements::RUDDER_TOML,
+            ema_case::RUDDER_TOML,
         )
     }
 }

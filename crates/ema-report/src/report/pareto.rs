@@ -6,8 +6,8 @@
 use super::ReportError;
 use super::chart::{Figure, Line, PALETTE, Panel, write_figure};
 use super::format::sig_trim;
-use crate::sizing::pareto::ParetoFront;
 use ema_base::IoError;
+use ema_sizing::sizing::pareto::ParetoFront;
 use std::path::{Path, PathBuf};
 
 /// Writes the three outputs into `dir` (created if missing); returns the paths written.

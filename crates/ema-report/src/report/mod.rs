@@ -18,7 +18,7 @@
 //! - [`chart`]: the generic plotting layer the plots are drawn with (SVG and PNG figures of
 //!   stacked panels), also used by the analysis workbench.
 //!
-//! The writer reads only [`crate::sizing::outcome`]; it does not simulate.
+//! The writer reads only [`ema_sizing::sizing::outcome`]; it does not simulate.
 
 pub mod chart;
 /// Number and unit formatting: the foundation's (`ema_base::format`).
@@ -32,11 +32,11 @@ pub use json::report_json;
 pub use markdown::report_markdown;
 pub use plots::{PLOT_FILES, render_plots};
 
-use crate::requirements::Requirements;
-use crate::sizing::outcome::SizingOutcome;
 use chart::RenderError;
 use ema::model::variables::Parameters;
 use ema_base::IoError;
+use ema_case::Requirements;
+use ema_sizing::sizing::outcome::SizingOutcome;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
