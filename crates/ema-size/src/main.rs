@@ -359,55 +359,6 @@ impl SizeArgs {
     }
 }
 
-impl SimulateArgs {
-    fn run(self) -> Result<(), Error> {
-        let SimulateArgs {
-            target,
-            command,
-            load,
-            temperature,
-            voltage,
-            stop_time,
-            out,
-            check,
-        } = self;
-        simulate(
-            &target,
-            command,
-            load,
-            temperature,
-            voltage,
-            stop_time,
-            &out,
-            check,
-        )
-    }
-}
-
-impl SweepArgs {
-    fn run(self) -> Result<(), Error> {
-        let SweepArgs {
-            target,
-            temperature,
-            voltage,
-            load_fraction,
-            amplitude,
-            samples,
-            seed,
-            runs,
-            check,
-        } = self;
-        sweep(
-            &target,
-            [temperature, voltage, load_fraction, amplitude],
-            samples,
-            seed,
-            &runs,
-            check,
-        )
-    }
-}
-
 impl MontecarloArgs {
     fn run(self) -> Result<(), Error> {
         let MontecarloArgs {
@@ -483,29 +434,6 @@ impl ExportArgs {
             fmi,
         } = self;
         export(&output, library, ssp.as_deref(), fmi_version(fmi))
-    }
-}
-
-impl CompareArgs {
-    fn run(self) -> Result<(), Error> {
-        let CompareArgs {
-            result,
-            reference,
-            tolerance,
-            time_tolerance,
-            value_tolerance,
-            variables,
-            out,
-        } = self;
-        compare(
-            &result,
-            &reference,
-            tolerance,
-            time_tolerance,
-            &value_tolerance,
-            variables,
-            out,
-        )
     }
 }
 
@@ -776,232 +704,243 @@ fn gear_types(choice: Option<GearChoice>, req: &Requirements) -> Vec<GearType> {
     gear_choice(choice).unwrap_or_else(|| req.gear_types.clone())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn simulate(
-    target: &Path,
-    command: Option<String>,
-    load: Option<String>,
-    temperature: Option<f64>,
-    voltage: Option<f64>,
-    stop_time: Option<f64>,
-    out: &Path,
-    check: bool,
-) -> Result<(), Error> {
-    use ema_size::workbench::{scenario::Scenario, signals, summary, target as tgt};
-    let t = tgt::load(target)?;
-    let mut s = Scenario::of(&t);
-    if let Some(c) = command {
-        s.command = signals::parse(&c, signals::Quantity::Angle)?;
-    }
-    if let Some(l) = load {
-        s.load = signals::parse(&l, signals::Quantity::Moment)?;
-    }
-    for (opt, value, lo, field) in [
-        ("--temperature", temperature, 1.0, &mut s.temperature),
-        ("--voltage", voltage, 0.0, &mut s.voltage),
-        ("--stop-time", stop_time, 1e-3, &mut s.stop_time),
-    ] {
-        if let Some(v) = value {
-            if !(v.is_finite() && v >= lo) {
-                return Err(OptionError::new(
-                    opt,
-                    &v.to_string(),
-                    format!("expected a finite value of at least {lo}"),
-                )
-                .into());
+impl SimulateArgs {
+    fn run(self) -> Result<(), Error> {
+        let SimulateArgs {
+            target,
+            command,
+            load,
+            temperature,
+            voltage,
+            stop_time,
+            out,
+            check,
+        } = self;
+        let (target, out) = (target.as_path(), out.as_path());
+        use ema_size::workbench::{scenario::Scenario, signals, summary, target as tgt};
+        let t = tgt::load(target)?;
+        let mut s = Scenario::of(&t);
+        if let Some(c) = command {
+            s.command = signals::parse(&c, signals::Quantity::Angle)?;
+        }
+        if let Some(l) = load {
+            s.load = signals::parse(&l, signals::Quantity::Moment)?;
+        }
+        for (opt, value, lo, field) in [
+            ("--temperature", temperature, 1.0, &mut s.temperature),
+            ("--voltage", voltage, 0.0, &mut s.voltage),
+            ("--stop-time", stop_time, 1e-3, &mut s.stop_time),
+        ] {
+            if let Some(v) = value {
+                if !(v.is_finite() && v >= lo) {
+                    return Err(OptionError::new(
+                        opt,
+                        &v.to_string(),
+                        format!("expected a finite value of at least {lo}"),
+                    )
+                    .into());
+                }
+                *field = v;
             }
-            *field = v;
         }
+        // what the FMU refuses, refused (exit 2, with its message); a command beyond the stops
+        // runs (the model limits it there), with a warning
+        ema_size::workbench::check_scenario(&s)?;
+        if let Some(warning) = ema_size::workbench::beyond_stops(&s, &t.params) {
+            eprintln!("{warning}");
+        }
+        let run = s.run(&t.params)?;
+        std::fs::create_dir_all(out).map_err(IoError::at(out))?;
+        let csv = out.join("result.csv");
+        ema_size::workbench::write_csv(&csv, &run)?;
+        let sum = summary::summarise(&t, &s, &run);
+        let md = out.join("summary.md");
+        std::fs::write(&md, sum.markdown(&format!("Simulation of {}", t.name)))
+            .map_err(IoError::at(&md))?;
+        let plots = ema_size::workbench::plots::write_run(out, &t, &s, &run)?;
+        println!("{} ({} s, {} points)", t.name, s.stop_time, run.time.len());
+        print!("{}", sum.terminal());
+        println!(
+            "wrote {}, {} and {} plot files",
+            csv.display(),
+            md.display(),
+            plots.len()
+        );
+        let failed = sum.failures();
+        if check && !failed.is_empty() {
+            let unmet = failed.iter().filter_map(|r| r.unmet());
+            return Err(VerificationError::Run(unmet.collect()).into());
+        }
+        Ok(())
     }
-    // what the FMU refuses, refused (exit 2, with its message); a command beyond the stops
-    // runs (the model limits it there), with a warning
-    ema_size::workbench::check_scenario(&s)?;
-    if let Some(warning) = ema_size::workbench::beyond_stops(&s, &t.params) {
-        eprintln!("{warning}");
-    }
-    let run = s.run(&t.params)?;
-    std::fs::create_dir_all(out).map_err(IoError::at(out))?;
-    let csv = out.join("result.csv");
-    ema_size::workbench::write_csv(&csv, &run)?;
-    let sum = summary::summarise(&t, &s, &run);
-    let md = out.join("summary.md");
-    std::fs::write(&md, sum.markdown(&format!("Simulation of {}", t.name)))
-        .map_err(IoError::at(&md))?;
-    let plots = ema_size::workbench::plots::write_run(out, &t, &s, &run)?;
-    println!("{} ({} s, {} points)", t.name, s.stop_time, run.time.len());
-    print!("{}", sum.terminal());
-    println!(
-        "wrote {}, {} and {} plot files",
-        csv.display(),
-        md.display(),
-        plots.len()
-    );
-    let failed = sum.failures();
-    if check && !failed.is_empty() {
-        let unmet = failed.iter().filter_map(|r| r.unmet());
-        return Err(VerificationError::Run(unmet.collect()).into());
-    }
-    Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn sweep(
-    target: &Path,
-    ranges: [Option<String>; 4],
-    samples: Option<usize>,
-    seed: u64,
-    runs: &Runs,
-    check: bool,
-) -> Result<(), Error> {
-    let (jobs, out, shard) = (runs.jobs, runs.out.as_path(), runs.shard.as_deref());
-    use ema_size::workbench::sweep::{self as sw, SweepSpec, Unit};
-    let [temperature, voltage, load_fraction, amplitude] = ranges;
-    let parse = |opt: &str, text: Option<String>, unit: Unit| {
-        text.map(|t| sw::parse_range(opt, &t, unit)).transpose()
-    };
-    let spec = SweepSpec {
-        temperature: parse("--temperature", temperature, Unit::Kelvin)?,
-        voltage: parse("--voltage", voltage, Unit::Volt)?,
-        load_fraction: parse("--load-fraction", load_fraction, Unit::Fraction)?,
-        amplitude: parse("--amplitude", amplitude, Unit::Angle)?,
-        samples,
-        seed,
-    };
-    let t = cli_studies::load_target(target, runs.target_label.as_deref())?;
-    // no range and no sample: the target's own envelope (its corners, negative load = aiding)
-    let default_grid = spec.temperature.is_none()
-        && spec.voltage.is_none()
-        && spec.load_fraction.is_none()
-        && spec.amplitude.is_none()
-        && samples.is_none()
-        && shard.is_none();
-    let conds = if default_grid {
-        sw::envelope_conditions(&t.requirements)
-    } else {
-        sw::conditions(&spec)?
-    };
-    // every condition as the FMU takes it: what it refuses is refused before anything runs
-    for c in &conds {
-        ema_size::workbench::check_scenario(&sw::scenario(&t, c))?;
-    }
-    let stop = sw::ctrl_c_flag().map_err(|e| Error::Internal(e.to_string()))?;
-    if let Some(shard) = shard {
-        let shard = ema_size::workbench::shard::Shard::parse(shard)?;
-        return cli_studies::sweep_shard(&t, &spec, &conds, shard, jobs, out, stop);
-    }
-    let result = sw::run(&t, &conds, jobs, true, stop);
-    let written = sw::write(out, &result)?;
-    let failing = result
-        .rows
-        .iter()
-        .filter(|r| {
-            r.summary
-                .as_ref()
-                .map(|s| !s.failures().is_empty())
-                .unwrap_or(true)
-        })
-        .count();
-    println!(
-        "{} of {} conditions run{}; {failing} fail a requirement; wrote {} files in {}",
-        result.rows.len(),
-        conds.len(),
-        if result.interrupted {
-            " (interrupted: the finished rows are kept)"
+impl SweepArgs {
+    fn run(self) -> Result<(), Error> {
+        let SweepArgs {
+            target,
+            temperature,
+            voltage,
+            load_fraction,
+            amplitude,
+            samples,
+            seed,
+            runs,
+            check,
+        } = self;
+        let (target, runs) = (target.as_path(), &runs);
+        let (jobs, out, shard) = (runs.jobs, runs.out.as_path(), runs.shard.as_deref());
+        use ema_size::workbench::sweep::{self as sw, SweepSpec, Unit};
+        let parse = |opt: &str, text: Option<String>, unit: Unit| {
+            text.map(|t| sw::parse_range(opt, &t, unit)).transpose()
+        };
+        let spec = SweepSpec {
+            temperature: parse("--temperature", temperature, Unit::Kelvin)?,
+            voltage: parse("--voltage", voltage, Unit::Volt)?,
+            load_fraction: parse("--load-fraction", load_fraction, Unit::Fraction)?,
+            amplitude: parse("--amplitude", amplitude, Unit::Angle)?,
+            samples,
+            seed,
+        };
+        let t = cli_studies::load_target(target, runs.target_label.as_deref())?;
+        // no range and no sample: the target's own envelope (its corners, negative load = aiding)
+        let default_grid = spec.temperature.is_none()
+            && spec.voltage.is_none()
+            && spec.load_fraction.is_none()
+            && spec.amplitude.is_none()
+            && samples.is_none()
+            && shard.is_none();
+        let conds = if default_grid {
+            sw::envelope_conditions(&t.requirements)
         } else {
-            ""
-        },
-        written.len(),
-        out.display()
-    );
-    if result.interrupted {
-        return Err(Error::Interrupted(format!(
-            "{} finished rows kept in {}",
-            result.rows.len(),
-            out.display()
-        )));
-    }
-    if check && failing > 0 {
-        return Err(VerificationError::Sweep {
-            failing,
-            report: out.join("failures.md"),
+            sw::conditions(&spec)?
+        };
+        // every condition as the FMU takes it: what it refuses is refused before anything runs
+        for c in &conds {
+            ema_size::workbench::check_scenario(&sw::scenario(&t, c))?;
         }
-        .into());
+        let stop = sw::ctrl_c_flag().map_err(|e| Error::Internal(e.to_string()))?;
+        if let Some(shard) = shard {
+            let shard = ema_size::workbench::shard::Shard::parse(shard)?;
+            return cli_studies::sweep_shard(&t, &spec, &conds, shard, jobs, out, stop);
+        }
+        let result = sw::run(&t, &conds, jobs, true, stop);
+        let written = sw::write(out, &result)?;
+        let failing = result
+            .rows
+            .iter()
+            .filter(|r| {
+                r.summary
+                    .as_ref()
+                    .map(|s| !s.failures().is_empty())
+                    .unwrap_or(true)
+            })
+            .count();
+        println!(
+            "{} of {} conditions run{}; {failing} fail a requirement; wrote {} files in {}",
+            result.rows.len(),
+            conds.len(),
+            if result.interrupted {
+                " (interrupted: the finished rows are kept)"
+            } else {
+                ""
+            },
+            written.len(),
+            out.display()
+        );
+        if result.interrupted {
+            return Err(Error::Interrupted(format!(
+                "{} finished rows kept in {}",
+                result.rows.len(),
+                out.display()
+            )));
+        }
+        if check && failing > 0 {
+            return Err(VerificationError::Sweep {
+                failing,
+                report: out.join("failures.md"),
+            }
+            .into());
+        }
+        Ok(())
     }
-    Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn compare(
-    result: &Path,
-    reference: &Path,
-    tolerance: f64,
-    time_tolerance: Option<f64>,
-    value_tolerance: &[String],
-    variables: Option<Vec<String>>,
-    out: Option<PathBuf>,
-) -> Result<(), Error> {
-    use ema_size::compare::{self as cmp, Options};
-    let mut per_variable = Vec::new();
-    for text in value_tolerance {
-        let parsed = text
-            .split_once('=')
-            .and_then(|(n, v)| Some((n.trim().to_string(), v.trim().parse::<f64>().ok()?)))
-            .filter(|(n, v)| !n.is_empty() && v.is_finite() && *v >= 0.0);
-        per_variable.push(parsed.ok_or_else(|| {
-            OptionError::new(
-                "--value-tolerance",
-                text,
-                "expected NAME=VALUE with a finite VALUE ≥ 0",
+impl CompareArgs {
+    fn run(self) -> Result<(), Error> {
+        let CompareArgs {
+            result,
+            reference,
+            tolerance,
+            time_tolerance,
+            value_tolerance,
+            variables,
+            out,
+        } = self;
+        let (result, reference) = (result.as_path(), reference.as_path());
+        use ema_size::compare::{self as cmp, Options};
+        let mut per_variable = Vec::new();
+        for text in &value_tolerance {
+            let parsed = text
+                .split_once('=')
+                .and_then(|(n, v)| Some((n.trim().to_string(), v.trim().parse::<f64>().ok()?)))
+                .filter(|(n, v)| !n.is_empty() && v.is_finite() && *v >= 0.0);
+            per_variable.push(parsed.ok_or_else(|| {
+                OptionError::new(
+                    "--value-tolerance",
+                    text,
+                    "expected NAME=VALUE with a finite VALUE ≥ 0",
+                )
+            })?);
+        }
+        if let Some(dt) = time_tolerance.filter(|dt| !(dt.is_finite() && *dt >= 0.0)) {
+            return Err(OptionError::new(
+                "--time-tolerance",
+                &dt.to_string(),
+                "expected a finite time ≥ 0 (s)",
             )
-        })?);
+            .into());
+        }
+        let opts = Options {
+            tolerance,
+            time_tolerance,
+            value_tolerance: per_variable,
+            variables,
+        };
+        let res = cmp::read_csv(result)?;
+        let refr = cmp::read_csv(reference)?;
+        let judged = cmp::compare(&res, &refr, &opts)?;
+        let failing: Vec<String> = judged
+            .iter()
+            .filter(|j| !j.outside.is_empty())
+            .map(|j| j.name.clone())
+            .collect();
+        println!(
+            "{} against {} (csv-compare tube, tolerance {}): {} of {} variables inside",
+            result.display(),
+            reference.display(),
+            tolerance,
+            judged.len() - failing.len(),
+            judged.len()
+        );
+        print!("{}", cmp::summary(&judged));
+        if failing.is_empty() {
+            return Ok(());
+        }
+        let dir = out.unwrap_or_else(|| {
+            let stem = result
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("result");
+            result
+                .parent()
+                .unwrap_or(Path::new("."))
+                .join(format!("{stem}-compare"))
+        });
+        let plots = cmp::write_plots(&dir, &judged, &res, &refr)?;
+        println!("wrote {} plot files in {}", plots.len(), dir.display());
+        Err(VerificationError::OutsideTube(failing).into())
     }
-    if let Some(dt) = time_tolerance.filter(|dt| !(dt.is_finite() && *dt >= 0.0)) {
-        return Err(OptionError::new(
-            "--time-tolerance",
-            &dt.to_string(),
-            "expected a finite time ≥ 0 (s)",
-        )
-        .into());
-    }
-    let opts = Options {
-        tolerance,
-        time_tolerance,
-        value_tolerance: per_variable,
-        variables,
-    };
-    let res = cmp::read_csv(result)?;
-    let refr = cmp::read_csv(reference)?;
-    let judged = cmp::compare(&res, &refr, &opts)?;
-    let failing: Vec<String> = judged
-        .iter()
-        .filter(|j| !j.outside.is_empty())
-        .map(|j| j.name.clone())
-        .collect();
-    println!(
-        "{} against {} (csv-compare tube, tolerance {}): {} of {} variables inside",
-        result.display(),
-        reference.display(),
-        tolerance,
-        judged.len() - failing.len(),
-        judged.len()
-    );
-    print!("{}", cmp::summary(&judged));
-    if failing.is_empty() {
-        return Ok(());
-    }
-    let dir = out.unwrap_or_else(|| {
-        let stem = result
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("result");
-        result
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join(format!("{stem}-compare"))
-    });
-    let plots = cmp::write_plots(&dir, &judged, &res, &refr)?;
-    println!("wrote {} plot files in {}", plots.len(), dir.display());
-    Err(VerificationError::OutsideTube(failing).into())
 }
 
 fn freq(target: &Path, amplitude: &str, frequencies: &str, out: &Path) -> Result<(), Error> {

@@ -108,10 +108,7 @@ pub fn size(options: &SizeOptions, say: &mut dyn FnMut(&str)) -> Result<Sized, E
     let mut removed = remove_stale(&dir, files)?;
     let stale = dir.join("infeasible.json");
     if stale.is_file() {
-        std::fs::remove_file(&stale).map_err(|source| IoError {
-            path: stale.clone(),
-            source,
-        })?;
+        std::fs::remove_file(&stale).map_err(IoError::at(&stale))?;
         removed.push(stale);
     }
     report_removed(
@@ -284,9 +281,6 @@ fn write_infeasible(
     let file = dir.join("infeasible.json");
     std::fs::create_dir_all(dir)
         .and_then(|()| std::fs::write(&file, format!("{json:#}\n")))
-        .map_err(|source| IoError {
-            path: file.clone(),
-            source,
-        })?;
+        .map_err(IoError::at(&file))?;
     Ok(Some(file))
 }

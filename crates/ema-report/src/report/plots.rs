@@ -87,7 +87,7 @@ fn panel(title: &str, y_label: &str, lines: Vec<Line>, legend: Legend) -> Panel 
 
 /// `f(output)` against time, scaled by `scale`, non-finite samples dropped, reduced to at
 /// most [`MAX_POINTS`] keeping the extremes of each bucket.
-fn series(run: &Run, f: impl Fn(&Outputs) -> f64, scale: f64) -> Vec<(f64, f64)> {
+pub fn series(run: &Run, f: impl Fn(&Outputs) -> f64, scale: f64) -> Vec<(f64, f64)> {
     let pts: Vec<(f64, f64)> = run
         .time
         .iter()

@@ -9,17 +9,8 @@ use super::target::Target;
 use crate::analysis::Run;
 use crate::report::ReportError;
 use crate::report::chart::{Figure, Line, PALETTE, Panel, write_figure};
-use crate::report::plots::{Command, deflection_panel, rate_panel};
-use ema::model::variables::Outputs;
+use crate::report::plots::{Command, deflection_panel, rate_panel, series};
 use std::path::{Path, PathBuf};
-
-fn series(run: &Run, f: impl Fn(&Outputs) -> f64, scale: f64) -> Vec<(f64, f64)> {
-    run.time
-        .iter()
-        .zip(&run.outputs)
-        .map(|(t, o)| (*t, scale * f(o)))
-        .collect()
-}
 
 fn panel(title: &str, y_label: &str, lines: Vec<Line>) -> Panel {
     Panel {
